@@ -1,0 +1,271 @@
+//! The radar graph (paper §3.2, eq. 1): for each radar-grid cell `j` and sweep `m`, the set
+//! `A_j^m` of its K nearest radar points within d radar cells of the cell centre, with the input
+//! of the shared MLP `g`: the point feature `f_i = (x, y, RCS, v_x, v_y)` concatenated with the
+//! offset `x_i − x_j` (point minus cell centre).
+//!
+//! Tensors (M sweeps, radar grid `Hr × Wr`, K neighbours, N points over all sweeps):
+//! - `points [N, 5]`: x, y, RCS, v_x, v_y in the reference frame; `point_sweep [N]` its sweep.
+//! - `index [M, Hr, Wr, K]` i32: the associated point's row in `points`, nearest first; −1 none.
+//! - `features [M, Hr, Wr, K, 7]` f32: `f_i ⊕ (x_i − x_j)` for each slot, zeros where index is −1.
+//!
+//! Association visits, for each point, only the cells within d of it, so the cost is
+//! `O(N · (2d+1)²)` rather than `O(cells · N)`. Equal distances keep the lower point index.
+
+use rayon::prelude::*;
+
+use crate::config::Config;
+use crate::motion::RadarSweepPoints;
+
+use super::Tensor;
+
+/// Width of the per-slot feature vector: x, y, RCS, v_x, v_y, dx, dy.
+pub const RADAR_FEATURE_DIM: usize = 7;
+/// Width of the per-point feature vector: x, y, RCS, v_x, v_y.
+pub const RADAR_POINT_DIM: usize = 5;
+
+/// The radar graph tensors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadarGraph {
+    /// `[N, 5]` point features.
+    pub points: Tensor<f32>,
+    /// `[N]` sweep of each point.
+    pub point_sweep: Tensor<i32>,
+    /// `[M, Hr, Wr, K]` associated point indices, −1 for none.
+    pub index: Tensor<i32>,
+    /// `[M, Hr, Wr, K, 7]` MLP inputs.
+    pub features: Tensor<f32>,
+    /// Number of (cell, sweep) pairs with at least one associated point.
+    pub cells_associated: usize,
+}
+
+/// Centre of radar cell `(row, col)` in the reference frame, metres.
+#[inline]
+pub fn cell_centre(cfg: &Config, row: usize, col: usize) -> (f32, f32) {
+    let res = cfg.radar_resolution_m();
+    ((cfg.lidar.x_min + (col as f64 + 0.5) * res) as f32, (cfg.lidar.y_min + (row as f64 + 0.5) * res) as f32)
+}
+
+/// Squared association radius in metres² (∞ when unbounded).
+pub fn radius_sq(cfg: &Config) -> f32 {
+    match cfg.radar.max_distance_cells {
+        Some(d) => {
+            let r = (d * cfg.radar_resolution_m()) as f32;
+            r * r
+        }
+        None => f32::INFINITY,
+    }
+}
+
+/// Builds the graph for the given sweeps (index 0 = the most recent).
+pub fn build_graph(cfg: &Config, sweeps: &[RadarSweepPoints]) -> RadarGraph {
+    let d = cfg.dims();
+    let (hr, wr) = (d.radar_height, d.radar_width);
+    let k = cfg.radar.neighbors;
+    let m = sweeps.len();
+    let cells = hr * wr;
+    let n: usize = sweeps.iter().map(|s| s.len()).sum();
+    let mut points = Tensor::<f32>::zeros(&[n, RADAR_POINT_DIM]);
+    let mut point_sweep = Tensor::<i32>::zeros(&[n]);
+    let mut offsets = Vec::with_capacity(m);
+    let mut o = 0usize;
+    for (si, s) in sweeps.iter().enumerate() {
+        offsets.push(o);
+        for i in 0..s.len() {
+            let row = &mut points.data[(o + i) * RADAR_POINT_DIM..(o + i + 1) * RADAR_POINT_DIM];
+            row.copy_from_slice(&[s.x[i], s.y[i], s.rcs[i], s.vx[i], s.vy[i]]);
+            point_sweep.data[o + i] = si as i32;
+        }
+        o += s.len();
+    }
+    let mut index = Tensor::<i32>::zeros(&[m, hr, wr, k]);
+    index.data.fill(-1);
+    let mut features = Tensor::<f32>::zeros(&[m, hr, wr, k, RADAR_FEATURE_DIM]);
+    let r2 = radius_sq(cfg);
+    let r = r2.sqrt();
+    let res = cfg.radar_resolution_m() as f32;
+    let (x0, y0) = (cfg.lidar.x_min as f32, cfg.lidar.y_min as f32);
+    let assoc: Vec<usize> = index
+        .data
+        .par_chunks_mut((cells * k).max(1))
+        .zip(features.data.par_chunks_mut((cells * k * RADAR_FEATURE_DIM).max(1)))
+        .enumerate()
+        .map(|(si, (idx, feat))| {
+            let s = &sweeps[si];
+            let mut dist = vec![f32::INFINITY; cells * k];
+            for i in 0..s.len() {
+                let (px, py) = (s.x[i], s.y[i]);
+                let (c0, c1, r0, r1) = if r.is_finite() {
+                    let c0 = ((px - r - x0) / res).floor().max(0.0);
+                    let c1 = ((px + r - x0) / res).floor().min(wr as f32 - 1.0);
+                    let r0 = ((py - r - y0) / res).floor().max(0.0);
+                    let r1 = ((py + r - y0) / res).floor().min(hr as f32 - 1.0);
+                    if c1 < c0 || r1 < r0 {
+                        continue;
+                    }
+                    (c0 as usize, c1 as usize, r0 as usize, r1 as usize)
+                } else {
+                    (0, wr - 1, 0, hr - 1)
+                };
+                for row in r0..=r1 {
+                    for col in c0..=c1 {
+                        let (cx, cy) = cell_centre(cfg, row, col);
+                        let (dx, dy) = (px - cx, py - cy);
+                        let d2 = dx * dx + dy * dy;
+                        if d2 > r2 {
+                            continue;
+                        }
+                        let base = (row * wr + col) * k;
+                        let slot = &mut dist[base..base + k];
+                        if d2 >= slot[k - 1] {
+                            continue;
+                        }
+                        // Insert keeping (distance, index) order: ties stay behind earlier points.
+                        let mut p = k - 1;
+                        while p > 0 && d2 < slot[p - 1] {
+                            slot[p] = slot[p - 1];
+                            idx[base + p] = idx[base + p - 1];
+                            p -= 1;
+                        }
+                        slot[p] = d2;
+                        idx[base + p] = i as i32;
+                    }
+                }
+            }
+            // Fill the features and make indices global.
+            let off = offsets[si] as i32;
+            let mut associated = 0;
+            for cell in 0..cells {
+                let (cx, cy) = cell_centre(cfg, cell / wr, cell % wr);
+                if idx[cell * k] >= 0 {
+                    associated += 1;
+                }
+                for q in 0..k {
+                    let j = idx[cell * k + q];
+                    if j < 0 {
+                        continue;
+                    }
+                    let i = j as usize;
+                    let f = &mut feat[(cell * k + q) * RADAR_FEATURE_DIM..(cell * k + q + 1) * RADAR_FEATURE_DIM];
+                    f.copy_from_slice(&[s.x[i], s.y[i], s.rcs[i], s.vx[i], s.vy[i], s.x[i] - cx, s.y[i] - cy]);
+                    idx[cell * k + q] = j + off;
+                }
+            }
+            associated
+        })
+        .collect();
+    RadarGraph { points, point_sweep, index, features, cells_associated: assoc.iter().sum() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f32 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((self.0 >> 40) as f32) / (1u64 << 24) as f32
+        }
+    }
+
+    fn random_sweep(rng: &mut Lcg, n: usize, span: f32) -> RadarSweepPoints {
+        let mut s = RadarSweepPoints::default();
+        for _ in 0..n {
+            s.x.push((rng.next() * 2.0 - 1.0) * span);
+            s.y.push((rng.next() * 2.0 - 1.0) * span);
+            s.rcs.push(rng.next() * 20.0);
+            s.vx.push(rng.next() - 0.5);
+            s.vy.push(rng.next() - 0.5);
+            s.age_s.push(0.0);
+        }
+        s
+    }
+
+    /// Exhaustive reference: every cell against every point, sort by (distance², index), keep K.
+    fn brute_force(cfg: &Config, sweeps: &[RadarSweepPoints]) -> Vec<i32> {
+        let d = cfg.dims();
+        let k = cfg.radar.neighbors;
+        let r2 = radius_sq(cfg);
+        let mut out = Vec::new();
+        let mut off = 0i32;
+        for s in sweeps {
+            for row in 0..d.radar_height {
+                for col in 0..d.radar_width {
+                    let (cx, cy) = cell_centre(cfg, row, col);
+                    let mut cand: Vec<(f32, i32)> = (0..s.len())
+                        .map(|i| {
+                            let (dx, dy) = (s.x[i] - cx, s.y[i] - cy);
+                            (dx * dx + dy * dy, i as i32)
+                        })
+                        .filter(|&(d2, _)| d2 <= r2)
+                        .collect();
+                    cand.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap().then(a.1.cmp(&b.1)));
+                    for q in 0..k {
+                        out.push(cand.get(q).map(|c| c.1 + off).unwrap_or(-1));
+                    }
+                }
+            }
+            off += s.len() as i32;
+        }
+        out
+    }
+
+    fn small_cfg(k: usize, d: Option<f64>) -> Config {
+        let mut cfg = Config::compact();
+        cfg.lidar.x_min = -10.0;
+        cfg.lidar.x_max = 10.0;
+        cfg.lidar.y_min = -8.0;
+        cfg.lidar.y_max = 8.0;
+        cfg.radar.neighbors = k;
+        cfg.radar.max_distance_cells = d;
+        cfg
+    }
+
+    #[test]
+    fn association_equals_brute_force_on_random_clouds() {
+        let mut rng = Lcg(7);
+        for (k, d) in [(1, Some(1.0)), (1, Some(10.0)), (2, Some(3.0)), (3, None), (1, None)] {
+            let cfg = small_cfg(k, d);
+            let sweeps: Vec<_> = (0..3).map(|i| random_sweep(&mut rng, 20 + i * 15, 14.0)).collect();
+            let g = build_graph(&cfg, &sweeps);
+            assert_eq!(g.index.data, brute_force(&cfg, &sweeps), "K={k} d={d:?}");
+        }
+    }
+
+    #[test]
+    fn features_hold_point_and_offset() {
+        let cfg = small_cfg(1, Some(10.0)); // radar cells 0.8 m, 25 × 20 grid
+        let mut s = RadarSweepPoints::default();
+        s.x.push(1.0);
+        s.y.push(-2.0);
+        s.rcs.push(7.0);
+        s.vx.push(3.0);
+        s.vy.push(-1.0);
+        s.age_s.push(0.0);
+        let g = build_graph(&cfg, &[RadarSweepPoints::default(), s]);
+        let dd = cfg.dims();
+        assert_eq!(g.index.shape, vec![2, dd.radar_height, dd.radar_width, 1]);
+        assert_eq!(g.points.data, vec![1.0, -2.0, 7.0, 3.0, -1.0]);
+        assert_eq!(g.point_sweep.data, vec![1]);
+        // Cell (row 0, col 0) has centre (−9.6, −7.6); the point is 11.05 m away — within 8 m? no.
+        let cells = dd.radar_height * dd.radar_width;
+        assert!(g.index.data[..cells].iter().all(|&i| i == -1), "sweep 0 is empty");
+        let c = cells; // sweep 1, cell (0, 0)
+        assert_eq!(g.index.data[c], -1);
+        // The cell containing the point: col = (1 + 10)/0.8 = 13.75 → 13, row = (−2 + 8)/0.8 = 7.5 → 7,
+        // centre (−10 + 13.5·0.8, −8 + 7.5·0.8) = (0.8, −2.0): offset (0.2, 0.0).
+        let cell = 7 * dd.radar_width + 13;
+        assert_eq!(g.index.data[cells + cell], 0);
+        let f = &g.features.data[(cells + cell) * 7..(cells + cell + 1) * 7];
+        assert!((f[5] - 0.2).abs() < 1e-5 && f[6].abs() < 1e-5, "{f:?}");
+        assert_eq!(&f[..5], &[1.0, -2.0, 7.0, 3.0, -1.0]);
+        // Every associated cell lies within 8 m of the point.
+        for row in 0..dd.radar_height {
+            for col in 0..dd.radar_width {
+                let (cx, cy) = cell_centre(&cfg, row, col);
+                let near = ((1.0 - cx).powi(2) + (-2.0 - cy).powi(2)).sqrt() <= 8.0;
+                assert_eq!(g.index.data[cells + row * dd.radar_width + col] == 0, near, "cell ({row}, {col})");
+            }
+        }
+    }
+}

@@ -1,0 +1,293 @@
+//! The runtime pipeline: owns the buffers and the map, accepts pushes from any thread, and builds
+//! the network inputs for a reference time (buffering → motion → features). This is the safe Rust
+//! API that `crate::ffi` wraps one to one, and that the simulator and tools drive directly.
+//!
+//! Locking: each buffer has its own lock, held only to validate-and-append or to take a snapshot
+//! of `Arc`s; the feature stages run without any lock, so a long `inputs` call never blocks a
+//! sensor driver's push. A push is atomic: it is decoded and validated completely before the
+//! buffer is touched, so a bad frame leaves the held data as it was.
+
+use std::sync::{Arc, Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
+use std::time::Instant;
+
+use crate::buffer::{LidarBuffer, PoseBuffer, RadarBuffer, StoredLidar, StoredRadar, us};
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::features::{Tensor, lidar, map, radar};
+use crate::geometry::{Pose, pose_from_col_major};
+use crate::motion::{self, RadarSweepPoints};
+use crate::sensors::{LidarSweep, MapDtype, MapLayout, MapRaster, PointLayout, RadarFrame};
+
+/// Per-stage wall times of one `inputs` call, milliseconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimings {
+    /// Taking snapshots of the buffers and selecting sweeps.
+    pub buffering_ms: f64,
+    /// Motion compensation (pose interpolation, radar velocity compensation).
+    pub motion_ms: f64,
+    /// Lidar voxelisation, radar graph and map resampling.
+    pub features_ms: f64,
+}
+
+/// What went into one set of inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputsInfo {
+    /// The reference time, µs.
+    pub t_ref_us: i64,
+    /// Per lidar slot, the timestamp of the sweep used (`None`: no sweep near that slot's time).
+    pub lidar_timestamps_us: Vec<Option<i64>>,
+    /// Per lidar slot, points that fell inside the grid.
+    pub lidar_points_in_grid: Vec<usize>,
+    /// Per radar sweep, the number of detections (all radars) in its interval.
+    pub radar_points_per_sweep: Vec<usize>,
+    /// Distinct radar sensor ids that contributed.
+    pub radar_sensors: Vec<u32>,
+    /// Reference time minus the reference lidar sweep's timestamp, µs (the lidar–radar pairing
+    /// offset: radar sweeps end at the reference time).
+    pub lidar_offset_us: i64,
+    /// True when a map was set.
+    pub map_present: bool,
+    /// Stage timings.
+    pub timings: StageTimings,
+}
+
+/// The network inputs for one reference time, in the vehicle frame at that time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BevInputs {
+    /// `[L·Z, H, W]` binary occupancy.
+    pub lidar: Tensor<f32>,
+    /// The radar graph (empty tensors when radar is disabled).
+    pub radar: radar::RadarGraph,
+    /// `[C, H, W]` resampled map (zeros when no map was set).
+    pub map: Tensor<f32>,
+    /// Vehicle → world at the reference time.
+    pub reference_pose: Pose,
+    /// What went in.
+    pub info: InputsInfo,
+}
+
+/// Memory held by the buffers (for bounding tests and diagnostics).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BufferStats {
+    /// Poses held.
+    pub poses: usize,
+    /// Lidar sweeps held.
+    pub lidar_sweeps: usize,
+    /// Lidar points held.
+    pub lidar_points: usize,
+    /// Radar frames held.
+    pub radar_frames: usize,
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // A panic while holding the lock cannot leave a buffer half-written (appends are single
+    // operations), so a poisoned lock is still safe to use.
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+fn read<T>(m: &RwLock<T>) -> RwLockReadGuard<'_, T> {
+    m.read().unwrap_or_else(|e| e.into_inner())
+}
+fn write<T>(m: &RwLock<T>) -> RwLockWriteGuard<'_, T> {
+    m.write().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The runtime: buffers, map and configuration. `Send + Sync`; share it with `Arc`.
+#[derive(Debug)]
+pub struct Pipeline {
+    cfg: Config,
+    poses: RwLock<PoseBuffer>,
+    lidar: Mutex<LidarBuffer>,
+    radar: Mutex<RadarBuffer>,
+    map: RwLock<Option<Arc<MapRaster>>>,
+}
+
+/// Margin kept in the buffers beyond the history the features look at, seconds.
+const RETENTION_MARGIN_S: f64 = 0.5;
+
+impl Pipeline {
+    /// A pipeline for a validated config.
+    pub fn new(cfg: Config) -> Result<Self> {
+        cfg.validate()?;
+        let window = cfg.history_window_s() + RETENTION_MARGIN_S;
+        let lidar_slots = cfg.lidar.sweeps;
+        Ok(Pipeline {
+            poses: RwLock::new(PoseBuffer::new(cfg.buffer.max_poses, window + 2.0 * cfg.buffer.velocity_window_s + 0.5, cfg.buffer.max_pose_extrapolation_s)),
+            // Sweeps arrive at most ~100 Hz in practice; the count cap bounds memory regardless.
+            lidar: Mutex::new(LidarBuffer::new(window, (lidar_slots * 8).max(16))),
+            radar: Mutex::new(RadarBuffer::new(window, 4096)),
+            map: RwLock::new(None),
+            cfg,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &Config {
+        &self.cfg
+    }
+
+    /// Pushes an ego pose (vehicle → world) at `t` µs.
+    pub fn push_pose(&self, t: i64, pose: Pose) -> Result<()> {
+        write(&self.poses).push(t, pose)
+    }
+
+    /// Pushes an ego pose given as a column-major `double[16]`.
+    pub fn push_pose_col_major(&self, t: i64, m: &[f64; 16]) -> Result<()> {
+        let p = pose_from_col_major(m, "ego pose")?;
+        self.push_pose(t, p)
+    }
+
+    fn pose_for_push(&self, t: i64, what: &str) -> Result<Pose> {
+        read(&self.poses).pose_at(t).map_err(|e| match e {
+            Error::PoseNotCovered(m) => Error::PoseNotCovered(format!("{what}: {m}; push poses covering a sensor frame before the frame")),
+            other => other,
+        })
+    }
+
+    /// Pushes a decoded lidar sweep.
+    pub fn push_lidar(&self, sweep: LidarSweep) -> Result<()> {
+        lock(&self.lidar).check_append(sweep.timestamp_us)?;
+        let pose = self.pose_for_push(sweep.timestamp_us, &format!("lidar sweep at {} µs", sweep.timestamp_us))?;
+        let stored = StoredLidar::from_sweep(sweep, pose);
+        lock(&self.lidar).push(stored)
+    }
+
+    /// Decodes and pushes a lidar sweep from raw bytes (points in the sensor frame).
+    pub fn push_lidar_bytes(&self, t: i64, extrinsic: &[f64; 16], bytes: &[u8], count: usize, layout: &PointLayout) -> Result<()> {
+        self.push_lidar(LidarSweep::decode(&self.cfg, t, extrinsic, bytes, count, layout)?)
+    }
+
+    /// Pushes a decoded radar frame.
+    pub fn push_radar(&self, frame: RadarFrame) -> Result<()> {
+        lock(&self.radar).check_append(frame.sensor_id, frame.timestamp_us)?;
+        let pose = self.pose_for_push(frame.timestamp_us, &format!("radar frame from sensor {} at {} µs", frame.sensor_id, frame.timestamp_us))?;
+        let stored = StoredRadar::from_frame(frame, pose);
+        lock(&self.radar).push(stored)
+    }
+
+    /// Decodes and pushes a radar frame from raw bytes.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push_radar_bytes(&self, t: i64, sensor_id: u32, extrinsic: &[f64; 16], bytes: &[u8], count: usize, layout: &PointLayout, compensated: bool) -> Result<()> {
+        self.push_radar(RadarFrame::decode(&self.cfg, t, sensor_id, extrinsic, bytes, count, layout, compensated)?)
+    }
+
+    /// Sets (replaces) the map raster.
+    pub fn set_map(&self, map: MapRaster) -> Result<()> {
+        if map.channels != self.cfg.map.channels {
+            return Err(Error::MapChannelMismatch(format!("map has {} channels, the config expects {}", map.channels, self.cfg.map.channels)));
+        }
+        *write(&self.map) = Some(Arc::new(map));
+        Ok(())
+    }
+
+    /// Decodes and sets the map raster from raw bytes.
+    #[allow(clippy::too_many_arguments)]
+    pub fn set_map_bytes(&self, width: usize, height: usize, channels: usize, dtype: MapDtype, layout: MapLayout, bytes: &[u8], mpp: f64, pose: &[f64; 16]) -> Result<()> {
+        self.set_map(MapRaster::decode(&self.cfg, width, height, channels, dtype, layout, bytes, mpp, pose)?)
+    }
+
+    /// What the buffers hold.
+    pub fn buffer_stats(&self) -> BufferStats {
+        let l = lock(&self.lidar);
+        BufferStats { poses: read(&self.poses).len(), lidar_sweeps: l.len(), lidar_points: l.points_held(), radar_frames: lock(&self.radar).len() }
+    }
+
+    /// Builds the network inputs for reference time `t_ref` (µs).
+    pub fn inputs(&self, t_ref: i64) -> Result<BevInputs> {
+        let cfg = &self.cfg;
+        let t0 = Instant::now();
+        // --- buffering: snapshots and selection -------------------------------------------
+        let poses = read(&self.poses).clone();
+        let reference = poses.pose_at(t_ref).map_err(|e| match e {
+            Error::PoseNotCovered(m) => Error::PoseNotCovered(format!("reference time: {m}")),
+            other => other,
+        })?;
+        let dl = us(cfg.lidar.sweep_interval_s);
+        let tol = dl / 2;
+        let slots: Vec<Option<Arc<StoredLidar>>> = {
+            let lb = lock(&self.lidar);
+            (0..cfg.lidar.sweeps).map(|l| lb.nearest(t_ref - l as i64 * dl, tol, t_ref + tol)).collect()
+        };
+        let Some(ref_sweep) = slots[0].clone() else {
+            return Err(Error::NoData(format!("no lidar sweep within {tol} µs of the reference time {t_ref} µs")));
+        };
+        // Two slots must not share one sweep (possible when sweeps are sparser than the slots).
+        let mut used: Vec<i64> = Vec::new();
+        let slots: Vec<Option<Arc<StoredLidar>>> = slots
+            .into_iter()
+            .map(|s| match s {
+                Some(s) if !used.contains(&s.timestamp_us) => {
+                    used.push(s.timestamp_us);
+                    Some(s)
+                }
+                _ => None,
+            })
+            .collect();
+        let m = if cfg.radar.enabled { cfg.radar.sweeps } else { 0 };
+        let dr = us(cfg.radar.history_s) / cfg.radar.sweeps as i64;
+        let radar_frames: Vec<Vec<Arc<StoredRadar>>> = {
+            let rb = lock(&self.radar);
+            (0..m).map(|k| rb.window(t_ref - (k as i64 + 1) * dr, t_ref - k as i64 * dr)).collect()
+        };
+        let map = read(&self.map).clone();
+        let t1 = Instant::now();
+        // --- motion compensation ----------------------------------------------------------
+        let transforms: Vec<Option<Pose>> =
+            slots.iter().map(|s| s.as_ref().map(|s| motion::lidar_to_reference(&poses, s, &reference))).collect();
+        let mut sensors: Vec<u32> = Vec::new();
+        let mut radar_sweeps = Vec::with_capacity(m);
+        for frames in &radar_frames {
+            let mut pts = RadarSweepPoints::default();
+            // Keep the newest detections when a sweep holds more than the limit.
+            let mut total = 0usize;
+            let mut first = frames.len();
+            while first > 0 && total + frames[first - 1].points.len() <= cfg.radar.max_points_per_sweep {
+                first -= 1;
+                total += frames[first].points.len();
+            }
+            for f in &frames[first..] {
+                if !sensors.contains(&f.sensor_id) {
+                    sensors.push(f.sensor_id);
+                }
+            }
+            motion::radar_to_reference(&poses, &frames[first..], &reference, t_ref, cfg.buffer.velocity_window_s, &mut pts)?;
+            radar_sweeps.push(pts);
+        }
+        sensors.sort_unstable();
+        let t2 = Instant::now();
+        // --- features -----------------------------------------------------------------------
+        let lidar_slots: Vec<lidar::SweepSlot<'_>> =
+            slots.iter().zip(&transforms).map(|(s, t)| s.as_ref().map(|s| (&s.points, t.unwrap()))).collect();
+        let ((occ, in_grid), (graph, map_t)) = rayon::join(
+            || lidar::voxelize(cfg, &lidar_slots),
+            || {
+                let g = radar::build_graph(cfg, &radar_sweeps);
+                let mt = match &map {
+                    Some(mp) => map::resample(cfg, mp, &reference),
+                    None => {
+                        let d = cfg.dims();
+                        Tensor::zeros(&[cfg.map.channels, d.height, d.width])
+                    }
+                };
+                (g, mt)
+            },
+        );
+        let t3 = Instant::now();
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        Ok(BevInputs {
+            lidar: occ,
+            radar: graph,
+            map: map_t,
+            reference_pose: reference,
+            info: InputsInfo {
+                t_ref_us: t_ref,
+                lidar_timestamps_us: slots.iter().map(|s| s.as_ref().map(|s| s.timestamp_us)).collect(),
+                lidar_points_in_grid: in_grid,
+                radar_points_per_sweep: radar_sweeps.iter().map(|s| s.len()).collect(),
+                radar_sensors: sensors,
+                lidar_offset_us: t_ref - ref_sweep.timestamp_us,
+                map_present: map.is_some(),
+                timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2), features_ms: ms(t2, t3) },
+            },
+        })
+    }
+}
