@@ -106,3 +106,6 @@ pub(crate) fn copy_out(s: &str, buf: *mut std::ffi::c_char, cap: usize) -> usize
     }
     bytes.len()
 }
+
+#[cfg(test)]
+mod header_check;
