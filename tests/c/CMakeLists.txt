@@ -1,0 +1,55 @@
+# C ABI tests, built as a separate consumer of an installed liranet:
+#   cmake -S tests/c -B build/ctest -DCMAKE_PREFIX_PATH=<prefix> [-DLIRANET_SANITIZE=ON]
+#   cmake --build build/ctest && ctest --test-dir build/ctest
+cmake_minimum_required(VERSION 3.16)
+project(liranet_c_tests LANGUAGES C CXX)
+enable_testing()
+
+find_package(liranet 0.1 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+option(LIRANET_SANITIZE "Build the tests with AddressSanitizer and UBSan" OFF)
+
+set(_warn -Wall -Wextra -Werror -pedantic)
+set(_san)
+if(LIRANET_SANITIZE)
+  set(_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+endif()
+
+# The header alone, as C99 and as C++17.
+add_executable(header_c99 header_c99.c)
+set_target_properties(header_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(header_c99 PRIVATE ${_warn})
+target_link_libraries(header_c99 PRIVATE liranet::liranet)
+add_executable(header_cxx17 header_cxx17.cpp)
+set_target_properties(header_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(header_cxx17 PRIVATE ${_warn})
+target_link_libraries(header_cxx17 PRIVATE liranet::liranet)
+add_test(NAME header_c99 COMMAND header_c99)
+add_test(NAME header_cxx17 COMMAND header_cxx17)
+
+add_executable(test_errors test_errors.c)
+set_target_properties(test_errors PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_compile_options(test_errors PRIVATE ${_warn} ${_san})
+target_link_options(test_errors PRIVATE ${_san})
+target_link_libraries(test_errors PRIVATE liranet::liranet m)
+
+add_executable(test_threads test_threads.c)
+set_target_properties(test_threads PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(test_threads PRIVATE ${_warn} ${_san})
+target_link_options(test_threads PRIVATE ${_san})
+target_link_libraries(test_threads PRIVATE liranet::liranet Threads::Threads m)
+add_test(NAME threads COMMAND test_threads)
+
+# One ctest per bad-input case, read from the case table in test_errors.c.
+file(STRINGS test_errors.c _cases REGEX "^    \\{\"[a-z0-9_]+\", test_")
+foreach(_line IN LISTS _cases)
+  string(REGEX REPLACE "^    \\{\"([a-z0-9_]+)\".*" "\\1" _name "${_line}")
+  add_test(NAME "errors.${_name}" COMMAND test_errors "${_name}")
+endforeach()
+list(LENGTH _cases _n)
+message(STATUS "liranet C ABI error cases: ${_n}")
+
+if(LIRANET_SANITIZE)
+  # Rust's runtime keeps some allocations for the process lifetime (thread pools, statics).
+  set_property(TEST threads ${_error_tests} PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
+endif()
