@@ -51,5 +51,6 @@ message(STATUS "liranet C ABI error cases: ${_n}")
 
 if(LIRANET_SANITIZE)
   # Rust's runtime keeps some allocations for the process lifetime (thread pools, statics).
-  set_property(TEST threads ${_error_tests} PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
+  get_property(_all_tests DIRECTORY PROPERTY TESTS)
+  set_property(TEST ${_all_tests} PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
 endif()

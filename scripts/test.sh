@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Runs every test: the cargo tests (unit, integration, header-is-current), then installs the
+# library to a prefix with CMake and builds and runs the C/C++ consumers against it — the C ABI
+# tests (one ctest per bad-input case, under AddressSanitizer and UBSan), the header alone as C99
+# and C++17, the demos (shared and static), and a pkg-config build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+bash scripts/deps.sh
+
+echo "== cargo test --release --workspace"
+cargo test --release --workspace
+
+BUILD=$ROOT/build
+PREFIX=$BUILD/prefix
+rm -rf "$BUILD/liranet" "$BUILD/ctest" "$BUILD/examples" "$PREFIX"
+
+echo "== install liranet with CMake to $PREFIX"
+cmake -S cmake -B "$BUILD/liranet" -DCMAKE_INSTALL_PREFIX="$PREFIX" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD/liranet"
+cmake --install "$BUILD/liranet" >/dev/null
+
+echo "== C ABI tests (ASan + UBSan) against the installed package"
+cmake -S tests/c -B "$BUILD/ctest" -DCMAKE_PREFIX_PATH="$PREFIX" -DLIRANET_SANITIZE=ON >/dev/null
+cmake --build "$BUILD/ctest" -j2
+ctest --test-dir "$BUILD/ctest" --output-on-failure
+
+echo "== C and C++ (Eigen) examples against the installed package"
+cmake -S examples_c -B "$BUILD/examples" -DCMAKE_PREFIX_PATH="$PREFIX" >/dev/null
+cmake --build "$BUILD/examples" -j2
+"$BUILD/examples/demo_c" > "$BUILD/examples/demo_c.out"
+tail -n 7 "$BUILD/examples/demo_c.out"
+"$BUILD/examples/demo_c_static" > /dev/null
+"$BUILD/examples/demo_eigen"
+
+echo "== pkg-config consumer"
+PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" cc -std=c99 examples_c/demo.c -o "$BUILD/examples/demo_pkgconfig" \
+  $(PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" pkg-config --cflags --libs liranet) -lm -Wl,-rpath,"$PREFIX/lib"
+"$BUILD/examples/demo_pkgconfig" > /dev/null
+
+echo "all tests passed"
