@@ -50,7 +50,7 @@ list(LENGTH _cases _n)
 message(STATUS "liranet C ABI error cases: ${_n}")
 
 if(LIRANET_SANITIZE)
-  # Rust's runtime keeps some allocations for the process lifetime (thread pools, statics).
+  # LeakSanitizer included: the library must not leak across create/push/inputs/destroy.
   get_property(_all_tests DIRECTORY PROPERTY TESTS)
-  set_property(TEST ${_all_tests} PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
+  set_property(TEST ${_all_tests} PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;UBSAN_OPTIONS=print_stacktrace=1")
 endif()

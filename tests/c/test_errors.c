@@ -464,6 +464,7 @@ static int test_destroyed_context(void) {
   char buf[8];
   CHECK(liranet_context_last_error(stale, buf, sizeof buf) == 0);
   /* A fresh context is unaffected. */
+  free(f.ring);
   if (setup(&f)) return 1;
   CHECK(f.ctx != stale);
   int rc = still_usable(&f, 600000);
