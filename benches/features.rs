@@ -55,6 +55,10 @@ fn bench_voxelize(c: &mut Criterion) {
             g.sample_size(10);
         }
         g.bench_function(name, |b| b.iter(|| black_box(lidar::voxelize(&cfg, black_box(&slots)))));
+        let mut reuse = lidar::voxelize(&cfg, &slots).0;
+        g.bench_function(format!("{name}/reused_buffer"), |b| {
+            b.iter(|| black_box(lidar::voxelize_into(&cfg, black_box(&slots), &mut reuse)))
+        });
         g.finish();
     }
 }
@@ -96,7 +100,13 @@ fn bench_inputs(c: &mut Criterion) {
     }
     let map_bytes: Vec<u8> = (0..400 * 400 * 3).map(|i| (i % 251) as u8).collect();
     p.set_map_bytes(400, 400, 3, MapDtype::U8, MapLayout::Hwc, &map_bytes, 0.25, &pose_to_col_major(&pose_xy_yaw(-50.0, -50.0, 0.0))).unwrap();
-    c.bench_function("inputs_end_to_end/compact", |b| b.iter(|| black_box(p.inputs(1_000_000).unwrap())));
+    c.bench_function("inputs_end_to_end/compact", |b| {
+        b.iter(|| {
+            let i = p.inputs(1_000_000).unwrap();
+            black_box(&i);
+            p.recycle(i);
+        })
+    });
 }
 
 criterion_group!(benches, bench_voxelize, bench_radar_graph, bench_map, bench_inputs);

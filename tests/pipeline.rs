@@ -161,3 +161,23 @@ fn radar_off_gives_empty_radar_tensors() {
     assert_eq!(inp.radar.index.shape[0], 0);
     assert!(inp.info.radar_points_per_sweep.is_empty());
 }
+
+#[test]
+fn recycled_buffers_carry_nothing_over() {
+    let p = Pipeline::new(Config::compact()).unwrap();
+    for i in 0..=100 {
+        p.push_pose(i * 10_000, pose_xy_yaw(i as f64 * 0.2, 0.0, 0.0)).unwrap();
+    }
+    for k in 0..=10 {
+        let pts: Vec<[f32; 4]> = (0..300).map(|i| [(i + 7 * k) as f32 * 0.1 - 15.0, k as f32, 0.5, 0.0]).collect();
+        push_lidar(&p, k as i64 * 100_000, &pts).unwrap();
+    }
+    let a = p.inputs(500_000).unwrap();
+    let a_copy = a.lidar.clone();
+    p.recycle(a);
+    let b = p.inputs(1_000_000).unwrap();
+    assert_ne!(b.lidar, a_copy);
+    p.recycle(b);
+    let c = p.inputs(500_000).unwrap();
+    assert_eq!(c.lidar, a_copy);
+}

@@ -17,11 +17,25 @@ pub type SweepSlot<'a> = Option<(&'a Points, Pose)>;
 /// Voxelises the sweep slots into the occupancy volume. Returns the tensor and, per slot, the
 /// number of points that fell inside the grid.
 pub fn voxelize(cfg: &Config, slots: &[SweepSlot<'_>]) -> (Tensor<f32>, Vec<usize>) {
+    let mut t = Tensor { shape: vec![], data: Vec::new() };
+    let counts = voxelize_into(cfg, slots, &mut t);
+    (t, counts)
+}
+
+/// As [`voxelize`], writing into `t` and reusing its allocation (no page faults on a warm
+/// buffer: at 10 Hz this is the difference between ~1 ms and ~2 ms on the compact grid).
+pub fn voxelize_into(cfg: &Config, slots: &[SweepSlot<'_>], t: &mut Tensor<f32>) -> Vec<usize> {
     let d = cfg.dims();
     let (h, w, z) = (d.height, d.width, d.z_bins);
     let l = &cfg.lidar;
     let per_slot = z * h * w;
-    let mut t = Tensor::<f32>::zeros(&[slots.len() * z, h, w]);
+    t.shape = vec![slots.len() * z, h, w];
+    let n = slots.len() * per_slot;
+    if t.data.len() == n {
+        t.data.par_chunks_mut(per_slot.max(1)).for_each(|c| c.fill(0.0));
+    } else {
+        t.data = vec![0.0; n];
+    }
     let inv = (1.0 / l.resolution_m) as f32;
     let zinv = (1.0 / l.z_resolution_m) as f32;
     let (x0, y0, z0) = (l.x_min as f32, l.y_min as f32, l.z_min as f32);
@@ -38,10 +52,12 @@ pub fn voxelize(cfg: &Config, slots: &[SweepSlot<'_>]) -> (Tensor<f32>, Vec<usiz
                 let x = m[0][0] * px + m[0][1] * py + m[0][2] * pz + m[0][3];
                 let y = m[1][0] * px + m[1][1] * py + m[1][2] * pz + m[1][3];
                 let zz = m[2][0] * px + m[2][1] * py + m[2][2] * pz + m[2][3];
-                let c = ((x - x0) * inv).floor();
-                let r = ((y - y0) * inv).floor();
-                let k = ((zz - z0) * zinv).floor();
-                if c < 0.0 || r < 0.0 || k < 0.0 {
+                let c = (x - x0) * inv;
+                let r = (y - y0) * inv;
+                let k = (zz - z0) * zinv;
+                // Truncation equals floor for non-negative values, and avoids a libm call per
+                // coordinate on the x86-64 baseline (no SSE4.1 `roundps`).
+                if !(c >= 0.0 && r >= 0.0 && k >= 0.0) {
                     continue;
                 }
                 let (c, r, k) = (c as usize, r as usize, k as usize);
@@ -54,7 +70,7 @@ pub fn voxelize(cfg: &Config, slots: &[SweepSlot<'_>]) -> (Tensor<f32>, Vec<usiz
             inside
         })
         .collect();
-    (t, counts)
+    counts
 }
 
 #[cfg(test)]

@@ -38,6 +38,8 @@ pub const LIRANET_TENSOR_MAP: u32 = 5;
 #[allow(non_camel_case_types)]
 pub struct liranet_inputs {
     inner: BevInputs,
+    /// The context that made it, to hand the buffers back on destroy (if it still lives).
+    origin: std::sync::Weak<super::Context>,
 }
 
 /// A read-only view of one tensor; `data` stays valid until `liranet_inputs_destroy`.
@@ -101,7 +103,7 @@ pub extern "C" fn liranet_compute_inputs(ctx: *mut liranet_context, t_ref_us: i6
         // SAFETY: non-NULL; the caller promises a writable pointer.
         unsafe { *out_inputs = std::ptr::null_mut() };
         let inner = c.pipeline.inputs(t_ref_us)?;
-        let b = Box::new(liranet_inputs { inner });
+        let b = Box::new(liranet_inputs { inner, origin: std::sync::Arc::downgrade(c) });
         // SAFETY: as above.
         unsafe { *out_inputs = Box::into_raw(b) };
         Ok(())
@@ -116,7 +118,10 @@ pub extern "C" fn liranet_inputs_destroy(inputs: *mut liranet_inputs) {
     }
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: created by Box::into_raw in liranet_compute_inputs; the caller destroys once.
-        drop(unsafe { Box::from_raw(inputs) });
+        let b = unsafe { Box::from_raw(inputs) };
+        if let Some(ctx) = b.origin.upgrade() {
+            ctx.pipeline.recycle(b.inner);
+        }
     });
 }
 
