@@ -152,6 +152,20 @@ mod tests {
     }
 
     #[test]
+    fn already_compensated_input_is_not_compensated_again() {
+        let (poses, _, _) = circling_ego();
+        let reference = poses.pose_at(us(2.0)).unwrap();
+        let mut f = (*frame(2.0, Vector3::new(20.0, 0.0, 0.0), 3.0)).clone();
+        f.compensated = true;
+        let mut out = RadarSweepPoints::default();
+        radar_to_reference(&poses, &[Arc::new(f)], &reference, us(2.0), 0.05, &mut out).unwrap();
+        // Straight ahead of a sensor yawed 45°: the vector is 3 m/s along the sensor's x axis,
+        // i.e. at 45° in the vehicle frame.
+        let h = std::f32::consts::FRAC_1_SQRT_2 * 3.0;
+        assert!((out.vx[0] - h).abs() < 1e-4 && (out.vy[0] - h).abs() < 1e-4, "{} {}", out.vx[0], out.vy[0]);
+    }
+
+    #[test]
     fn static_wall_compensates_to_zero_and_mover_to_its_speed() {
         let (poses, v, w) = circling_ego();
         let t_det = 2.0;

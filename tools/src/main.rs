@@ -1,11 +1,19 @@
-//! `liranet`: the project's command-line tool. The simulator, training, evaluation and rendering
-//! arrive here (beside the runtime, which never imports this crate); for now it inspects configs.
+//! `liranet`: the project's command-line tool — simulate scenes, render them, inspect configs.
+//! (Training and evaluation arrive with their issues.)
+
+use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+
 use liranet::Config;
+use liranet::pipeline::Pipeline;
+use liranet_tools::render::{self, View};
+use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
+use liranet_tools::sim::stats;
 
 #[derive(Parser)]
-#[command(name = "liranet", version, about = "LiRaNet tools: configs (simulate, train, eval and render to come)")]
+#[command(name = "liranet", version, about = "LiRaNet tools: simulate, render, config")]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -13,23 +21,118 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Print a preset's config JSON, or validate a config file and print its input tensor shapes.
+    /// Simulate a scene (lidar, five radars, poses, map, labels) and write it to a directory.
+    Simulate {
+        /// Seed; the same seed gives bit-identical output.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Seconds of driving.
+        #[arg(long, default_value_t = 20.0)]
+        seconds: f64,
+        /// Output directory (omit with --stats to only print statistics).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print lidar/radar points per vehicle against range and the motion shares.
+        #[arg(long)]
+        stats: bool,
+    },
+    /// Render lidar frames of a scene to PNG (bird's-eye view, ego frame).
+    Render {
+        /// A scene directory written by `simulate`.
+        #[arg(long)]
+        scene: PathBuf,
+        /// Lidar frame indices to draw (default: the middle frame).
+        #[arg(long)]
+        frame: Vec<usize>,
+        /// Output PNG path; with several frames, `_<frame>` is inserted before the extension.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Print a preset's config JSON, or validate a config file, or print tensor shapes.
     Config {
         /// Preset name (compact, nuscenes_paper).
         #[arg(long, default_value = "compact")]
         preset: String,
         /// A config JSON file to validate instead of a preset.
         #[arg(long)]
-        file: Option<std::path::PathBuf>,
+        file: Option<PathBuf>,
         /// Print the derived tensor shapes instead of the JSON.
         #[arg(long)]
         shapes: bool,
     },
 }
 
+fn fail(msg: impl std::fmt::Display) -> ! {
+    eprintln!("error: {msg}");
+    std::process::exit(2);
+}
+
+fn bar(total: u64, what: &str) -> ProgressBar {
+    let pb = ProgressBar::new(total);
+    pb.set_style(ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {elapsed_precise}").unwrap().progress_chars("=> "));
+    pb.set_message(what.to_string());
+    pb
+}
+
 fn main() {
     let cli = Cli::parse();
     match cli.cmd {
+        Cmd::Simulate { seed, seconds, out, stats: want_stats } => {
+            if !(seconds.is_finite() && seconds > 0.0 && seconds <= 600.0) {
+                fail(format!("--seconds must be in (0, 600], got {seconds}"));
+            }
+            if out.is_none() && !want_stats {
+                fail("give --out DIR and/or --stats");
+            }
+            let cfg = SceneConfig::new(seed, seconds);
+            let pb = bar((seconds / cfg.lidar.period) as u64, "simulating");
+            let scene = Scene::simulate_with_progress(&cfg, &mut |d, _| pb.set_position(d));
+            pb.finish_and_clear();
+            if let Some(dir) = &out {
+                scene.write(dir).unwrap_or_else(|e| fail(format!("{}: {e}", dir.display())));
+                println!("wrote {} ({} events, {} lidar frames)", dir.display(), scene.events.len(), scene.labels.len());
+            }
+            if want_stats {
+                print!("{}", stats::compute(&scene));
+            }
+        }
+        Cmd::Render { scene, frame, out } => {
+            let sc = Scene::read(&scene).unwrap_or_else(|e| fail(format!("{}: {e}", scene.display())));
+            let frames = if frame.is_empty() { vec![sc.labels.len() / 2] } else { frame };
+            for &f in &frames {
+                if f >= sc.labels.len() {
+                    fail(format!("frame {f} out of range (the scene has {} lidar frames)", sc.labels.len()));
+                }
+            }
+            let p = Pipeline::new(Config::compact()).unwrap();
+            sc.set_map(&p).unwrap_or_else(|e| fail(e));
+            let mut k = 0usize;
+            for e in &sc.events {
+                e.push(&p).unwrap_or_else(|er| fail(er));
+                if let Event::Lidar { t, extrinsic, points } = e {
+                    if frames.contains(&k) {
+                        let inputs = p.inputs(*t).unwrap_or_else(|er| fail(er));
+                        let xy: Vec<[f32; 2]> = points
+                            .iter()
+                            .map(|q| {
+                                let (x, y, z) = (q[0] as f64, q[1] as f64, q[2] as f64);
+                                [(extrinsic[0] * x + extrinsic[4] * y + extrinsic[8] * z + extrinsic[12]) as f32, (extrinsic[1] * x + extrinsic[5] * y + extrinsic[9] * z + extrinsic[13]) as f32]
+                            })
+                            .collect();
+                        let img = render::render(&inputs, &xy, &sc.labels[k], &[], View::default());
+                        let path = if frames.len() == 1 {
+                            out.clone()
+                        } else {
+                            let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("frame");
+                            out.with_file_name(format!("{stem}_{k}.png"))
+                        };
+                        img.save_png(&path).unwrap_or_else(|er| fail(format!("{}: {er}", path.display())));
+                        println!("wrote {}", path.display());
+                    }
+                    k += 1;
+                }
+            }
+        }
         Cmd::Config { preset, file, shapes } => {
             let cfg = match file {
                 Some(f) => std::fs::read_to_string(&f)
@@ -37,13 +140,7 @@ fn main() {
                     .and_then(|s| Config::from_json(&s).map_err(|e| e.to_string())),
                 None => Config::preset(&preset).ok_or_else(|| format!("unknown preset {preset:?} (compact, nuscenes_paper)")),
             };
-            let cfg = match cfg {
-                Ok(c) => c,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    std::process::exit(2);
-                }
-            };
+            let cfg = cfg.unwrap_or_else(|e| fail(e));
             if shapes {
                 let d = cfg.dims();
                 let (l, m, k) = (cfg.lidar.sweeps, cfg.radar.sweeps, cfg.radar.neighbors);
