@@ -23,9 +23,11 @@ set(LIRANET_CARGO "cargo" CACHE STRING "cargo executable")
 set(LIRANET_TARGET_DIR "${LIRANET_ROOT}/target" CACHE PATH "cargo target directory")
 set(_libdir "${LIRANET_TARGET_DIR}/release")
 
-# One release build of one feature set: the same one `cargo test --release` uses.
+# One release build of one feature set: the same one `cargo test --release --workspace` uses.
+# `--all-targets` matters: it activates the dev-dependencies exactly as the tests do, so cargo
+# resolves the same features and reuses the test build instead of compiling burn a second time.
 add_custom_target(liranet_cargo ALL
-  COMMAND ${LIRANET_CARGO} build --release --workspace --target-dir "${LIRANET_TARGET_DIR}"
+  COMMAND ${LIRANET_CARGO} build --release --workspace --all-targets --target-dir "${LIRANET_TARGET_DIR}"
   WORKING_DIRECTORY "${LIRANET_ROOT}"
   COMMENT "cargo build --release (libliranet)"
   USES_TERMINAL)

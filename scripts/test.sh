@@ -33,6 +33,11 @@ tail -n 7 "$BUILD/examples/demo_c.out"
 "$BUILD/examples/demo_c_static" > /dev/null
 "$BUILD/examples/demo_eigen"
 
+echo "== a simulated scene replayed from disk through the C ABI"
+./target/release/liranet simulate --seed 3 --seconds 4 --out "$BUILD/scene" --stats
+"$BUILD/examples/replay" "$BUILD/scene"
+./target/release/liranet render --scene "$BUILD/scene" --frame 60 --out "$BUILD/scene/frame60.png"
+
 echo "== pkg-config consumer"
 PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" cc -std=c99 examples_c/demo.c -o "$BUILD/examples/demo_pkgconfig" \
   $(PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" pkg-config --cflags --libs liranet) -lm -Wl,-rpath,"$PREFIX/lib"
