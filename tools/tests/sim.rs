@@ -262,3 +262,18 @@ fn a_scene_streams_through_the_runtime() {
     .unwrap();
     assert_eq!(frames, sc.labels.len() - 10);
 }
+
+#[test]
+fn the_dataset_view_yields_inputs_with_their_labels() {
+    use liranet_tools::sim::dataset::Dataset;
+    // Two 2 s scenes, 10 Hz samples after 0.5 s of history: frames 10, 12, …, 38 → 15 per scene.
+    let samples: Vec<_> = Dataset::new(vec![21, 22], 2.0, Config::compact(), 2).collect::<Result<_, _>>().unwrap();
+    assert_eq!(samples.len(), 30);
+    assert_eq!(samples[0].seed, 21);
+    assert_eq!(samples[29].seed, 22);
+    for s in &samples {
+        assert_eq!(s.inputs.info.t_ref_us, s.labels.t_us);
+        assert_eq!(s.frame % 2, 0);
+        assert_eq!(s.inputs.info.lidar_timestamps_us.iter().filter(|t| t.is_some()).count(), 5);
+    }
+}

@@ -4,6 +4,7 @@
 //! the lidar and the radars, [`scene`] assembles the stream and labels and reads/writes the
 //! on-disk format, [`stats`] measures what the simulator produces.
 
+pub mod dataset;
 pub mod rng;
 pub mod road;
 pub mod scene;
