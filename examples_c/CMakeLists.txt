@@ -21,8 +21,3 @@ add_executable(demo_c_static demo.c)
 set_target_properties(demo_c_static PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_link_libraries(demo_c_static PRIVATE liranet::liranet_static m)
 
-# Replays a scene written by `liranet simulate` through the C ABI.
-add_executable(replay replay.c)
-set_target_properties(replay PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
-target_compile_options(replay PRIVATE -Wall -Wextra -Werror -pedantic)
-target_link_libraries(replay PRIVATE liranet::liranet)

@@ -35,7 +35,7 @@ tail -n 7 "$BUILD/examples/demo_c.out"
 
 echo "== a simulated scene replayed from disk through the C ABI"
 ./target/release/liranet simulate --seed 3 --seconds 4 --out "$BUILD/scene" --stats
-"$BUILD/examples/replay" "$BUILD/scene"
+"$BUILD/examples/demo_c" --scene "$BUILD/scene"
 ./target/release/liranet render --scene "$BUILD/scene" --frame 60 --out "$BUILD/scene/frame60.png"
 
 echo "== pkg-config consumer"

@@ -35,6 +35,12 @@ enum Cmd {
         /// Print lidar/radar points per vehicle against range and the motion shares.
         #[arg(long)]
         stats: bool,
+        /// Share of kerb parking spots holding a parked vehicle (0–1).
+        #[arg(long, default_value_t = 0.35)]
+        parked_share: f64,
+        /// Moving vehicles per km of lane.
+        #[arg(long, default_value_t = 14.0)]
+        density: f64,
     },
     /// Render lidar frames of a scene to PNG (bird's-eye view, ego frame).
     Render {
@@ -77,14 +83,22 @@ fn bar(total: u64, what: &str) -> ProgressBar {
 fn main() {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Simulate { seed, seconds, out, stats: want_stats } => {
+        Cmd::Simulate { seed, seconds, out, stats: want_stats, parked_share, density } => {
             if !(seconds.is_finite() && seconds > 0.0 && seconds <= 600.0) {
                 fail(format!("--seconds must be in (0, 600], got {seconds}"));
             }
             if out.is_none() && !want_stats {
                 fail("give --out DIR and/or --stats");
             }
-            let cfg = SceneConfig::new(seed, seconds);
+            if !(0.0..=1.0).contains(&parked_share) {
+                fail(format!("--parked-share must be in [0, 1], got {parked_share}"));
+            }
+            if !(density.is_finite() && (0.0..=100.0).contains(&density)) {
+                fail(format!("--density must be in [0, 100] vehicles/km, got {density}"));
+            }
+            let mut cfg = SceneConfig::new(seed, seconds);
+            cfg.traffic.parked_share = parked_share;
+            cfg.traffic.density_per_km = density;
             let pb = bar((seconds / cfg.lidar.period) as u64, "simulating");
             let scene = Scene::simulate_with_progress(&cfg, &mut |d, _| pb.set_position(d));
             pb.finish_and_clear();

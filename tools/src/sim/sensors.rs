@@ -367,7 +367,11 @@ pub fn radar_frame(world: &World, spec: &RadarSpec, t: f64, rng: &mut Rng, noise
             let p = visible_point(rng, s2, st.pos, st.yaw, size);
             // Velocity of that point of a rigid body: v + ω × (p − c).
             let v = [st.speed * st.yaw.cos() - st.yaw_rate * (p[1] - st.pos[1]), st.speed * st.yaw.sin() + st.yaw_rate * (p[0] - st.pos[0])];
-            let rcs = 10.0 * (size[0] * size[2]).log10() + 3.0 + rng.gauss(if noise { 2.5 } else { 0.0 });
+            // RCS from size and aspect: the box's cross-section projected across the ray
+            // (broadside shows L·H, head-on W·H), in dBsm.
+            let aspect = (p[1] - s2[1]).atan2(p[0] - s2[0]) - st.yaw;
+            let area = size[0] * size[2] * aspect.sin().abs() + size[1] * size[2] * aspect.cos().abs();
+            let rcs = 10.0 * area.log10() + 3.0 + rng.gauss(if noise { 2.5 } else { 0.0 });
             emit(rng, p, v, rcs, Some(i as u32), &mut out);
         }
     }
