@@ -16,6 +16,7 @@
 
 pub mod buffer;
 pub mod config;
+pub mod decode;
 pub mod error;
 pub mod features;
 #[allow(unsafe_code)]
