@@ -3,3 +3,4 @@
 
 pub mod render;
 pub mod sim;
+pub mod train;

@@ -1,0 +1,95 @@
+//! Losses of paper §3.5: sigmoid focal loss for the per-cell classification, smooth L1 for the box
+//! regression, and the KL divergence between Laplace distributions for trajectory waypoints
+//! (LaserNet-KL: the ground truth is a Laplace at the labelled position with a small fixed scale).
+
+use burn::prelude::*;
+use burn::tensor::activation;
+
+/// Sigmoid focal loss (Lin et al., 2017), summed over elements:
+/// `−α_t (1 − p_t)^γ ln p_t` with `p = σ(logit)`, `p_t = p` for targets 1 and `1 − p` for 0,
+/// `α_t = α` for targets 1 and `1 − α` for 0. `targets` are 0 or 1.
+pub fn focal_loss<const D: usize>(logits: Tensor<D>, targets: Tensor<D>, alpha: f32, gamma: f32) -> Tensor<1> {
+    let p = activation::sigmoid(logits.clone());
+    let log_p = activation::log_sigmoid(logits.clone());
+    let log_q = activation::log_sigmoid(logits.neg()); // ln(1 − p), stable
+    let not_t = targets.clone().neg().add_scalar(1.0);
+    // (1 − p_t)^γ: for a positive (1 − p), for a negative p.
+    let mod_pos = p.clone().neg().add_scalar(1.0).powf_scalar(gamma);
+    let mod_neg = p.powf_scalar(gamma);
+    let pos = targets.mul_scalar(alpha) * mod_pos * log_p;
+    let neg = not_t.mul_scalar(1.0 - alpha) * mod_neg * log_q;
+    (pos + neg).neg().sum()
+}
+
+/// Smooth L1 (Huber with transition `beta`), summed: `0.5 d²/β` for `|d| < β`, else `|d| − 0.5 β`.
+pub fn smooth_l1<const D: usize>(pred: Tensor<D>, target: Tensor<D>, beta: f32) -> Tensor<1> {
+    let d = (pred - target).abs();
+    let small = d.clone().lower_elem(beta);
+    let quad = d.clone().powf_scalar(2.0).mul_scalar(0.5 / beta);
+    let lin = d.sub_scalar(0.5 * beta);
+    lin.mask_where(small, quad).sum()
+}
+
+/// `KL(Laplace(μ_gt, b_gt) ‖ Laplace(μ, b))` summed over elements (each axis of each waypoint an
+/// independent 1D Laplace), with `b = exp(log_b)`:
+/// `ln(b / b_gt) + |μ_gt − μ| / b + (b_gt / b) · exp(−|μ_gt − μ| / b_gt) − 1`.
+pub fn laplace_kl<const D: usize>(mu: Tensor<D>, log_b: Tensor<D>, mu_gt: Tensor<D>, b_gt: f32) -> Tensor<1> {
+    let d = (mu_gt - mu).abs();
+    let inv_b = log_b.clone().neg().exp();
+    let term = log_b.sub_scalar(b_gt.ln()) + d.clone() * inv_b.clone() + inv_b.mul_scalar(b_gt) * d.div_scalar(b_gt).neg().exp();
+    term.sub_scalar(1.0).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t1(v: &[f32]) -> Tensor<1> {
+        Tensor::<1>::from_floats(v, &Device::flex())
+    }
+
+    fn val(t: Tensor<1>) -> f32 {
+        t.into_scalar::<f32>()
+    }
+
+    #[test]
+    fn focal_loss_by_hand() {
+        // logit 0 → p = 0.5. Positive: −0.25 · 0.5² · ln 0.5 = 0.0433217; negative: 0.75 · 0.25 · ln 2 = 0.1299651.
+        let l = val(focal_loss(t1(&[0.0]), t1(&[1.0]), 0.25, 2.0));
+        assert!((l - 0.043_321_7).abs() < 1e-6, "{l}");
+        let l = val(focal_loss(t1(&[0.0]), t1(&[0.0]), 0.25, 2.0));
+        assert!((l - 0.129_965_1).abs() < 1e-6, "{l}");
+        // logit ln 3 → p = 0.75, positive: −0.25 · 0.25² · ln 0.75 = 0.0044950; summed with the above.
+        let l = val(focal_loss(t1(&[3f32.ln(), 0.0]), t1(&[1.0, 0.0]), 0.25, 2.0));
+        assert!((l - (0.004_495_0 + 0.129_965_1)).abs() < 1e-6, "{l}");
+        // γ = 0, α = 0.5 is half the binary cross-entropy: 0.5 · ln 2 for logit 0.
+        let l = val(focal_loss(t1(&[0.0]), t1(&[1.0]), 0.5, 0.0));
+        assert!((l - 0.5 * 2f32.ln()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn smooth_l1_by_hand() {
+        // differences 0.5 (quadratic: 0.125) and 3 (linear: 2.5) with β = 1
+        let l = val(smooth_l1(t1(&[1.5, -1.0]), t1(&[1.0, 2.0]), 1.0));
+        assert!((l - 2.625).abs() < 1e-6, "{l}");
+    }
+
+    #[test]
+    fn laplace_kl_against_its_closed_form() {
+        // Same distribution: 0.
+        let l = val(laplace_kl(t1(&[2.0]), t1(&[0.3f32.ln()]), t1(&[2.0]), 0.3));
+        assert!(l.abs() < 1e-6, "{l}");
+        // b = b_gt = 1, |Δμ| = 1: 1 + e⁻¹ − 1 = 0.3678794.
+        let l = val(laplace_kl(t1(&[0.0]), t1(&[0.0]), t1(&[1.0]), 1.0));
+        assert!((l - 0.367_879_4).abs() < 1e-6, "{l}");
+        // b = 2, b_gt = 1, Δμ = 0: ln 2 + 0.5 − 1 = 0.1931472; plus the case above on a second element.
+        let l = val(laplace_kl(t1(&[5.0, 0.0]), t1(&[2f32.ln(), 0.0]), t1(&[5.0, -1.0]), 1.0));
+        assert!((l - (0.193_147_2 + 0.367_879_4)).abs() < 1e-6, "{l}");
+        // KL ≥ 0 everywhere on a grid of predictions, minimal at the truth.
+        for &m in &[-2.0f32, -0.5, 0.0, 0.7, 3.0] {
+            for &lb in &[-2.0f32, -0.5, 0.0, 1.0] {
+                assert!(val(laplace_kl(t1(&[m]), t1(&[lb]), t1(&[0.0]), 0.2)) >= -1e-6);
+            }
+        }
+    }
+}

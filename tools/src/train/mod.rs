@@ -1,0 +1,4 @@
+//! Training (issue 4): the losses of paper §3.5 so far; the loop, schedule and checkpoints come
+//! with the network.
+
+pub mod losses;
