@@ -92,6 +92,9 @@
 // Map layout: planar, `data[(ch * height + row) * width + col]`.
 #define LIRANET_MAP_CHW 1
 
+// Timestamps (µs) beyond ±this are refused with `LIRANET_STATUS_INVALID_ARGUMENT` (2^60).
+#define LIRANET_MAX_ABS_TIMESTAMP_US 1152921504606846976
+
 // Largest accepted point stride in bytes.
 #define LIRANET_MAX_STRIDE 4096
 
@@ -104,7 +107,8 @@ typedef enum liranet_status {
   // A required pointer argument was NULL.
   LIRANET_STATUS_NULL_POINTER = 1,
   // An argument is invalid in a way no more specific code covers (bad enum value, tensor id,
-  // point buffer shorter than its count, detection at the sensor origin, too many radars).
+  // point buffer shorter than its count, detection at the sensor origin, too many radars, a
+  // timestamp beyond ±2^60 µs).
   LIRANET_STATUS_INVALID_ARGUMENT = 2,
   // The config is not valid JSON or does not match the config schema (unknown or missing field).
   LIRANET_STATUS_CONFIG_PARSE = 3,

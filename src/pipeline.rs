@@ -107,6 +107,17 @@ pub struct Pipeline {
 /// Most recycled occupancy buffers kept.
 const POOL_SIZE: usize = 2;
 
+/// Timestamps are accepted within ±2⁶⁰ µs (±36 000 years), so that no time arithmetic can
+/// overflow.
+pub const MAX_ABS_TIMESTAMP_US: i64 = 1 << 60;
+
+fn check_time(t: i64, what: &str) -> Result<()> {
+    if t.unsigned_abs() > MAX_ABS_TIMESTAMP_US as u64 {
+        return Err(Error::InvalidArgument(format!("{what}: timestamp {t} µs is outside ±2^60 µs")));
+    }
+    Ok(())
+}
+
 /// Margin kept in the buffers beyond the history the features look at, seconds.
 const RETENTION_MARGIN_S: f64 = 0.5;
 
@@ -134,6 +145,7 @@ impl Pipeline {
 
     /// Pushes an ego pose (vehicle → world) at `t` µs.
     pub fn push_pose(&self, t: i64, pose: Pose) -> Result<()> {
+        check_time(t, "ego pose")?;
         write(&self.poses).push(t, pose)
     }
 
@@ -152,6 +164,7 @@ impl Pipeline {
 
     /// Pushes a decoded lidar sweep.
     pub fn push_lidar(&self, sweep: LidarSweep) -> Result<()> {
+        check_time(sweep.timestamp_us, "lidar sweep")?;
         lock(&self.lidar).check_append(sweep.timestamp_us)?;
         let pose = self.pose_for_push(sweep.timestamp_us, &format!("lidar sweep at {} µs", sweep.timestamp_us))?;
         let stored = StoredLidar::from_sweep(sweep, pose);
@@ -165,6 +178,7 @@ impl Pipeline {
 
     /// Pushes a decoded radar frame.
     pub fn push_radar(&self, frame: RadarFrame) -> Result<()> {
+        check_time(frame.timestamp_us, "radar frame")?;
         lock(&self.radar).check_append(frame.sensor_id, frame.timestamp_us)?;
         let pose = self.pose_for_push(frame.timestamp_us, &format!("radar frame from sensor {} at {} µs", frame.sensor_id, frame.timestamp_us))?;
         let stored = StoredRadar::from_frame(frame, pose);
@@ -208,6 +222,7 @@ impl Pipeline {
 
     /// Builds the network inputs for reference time `t_ref` (µs).
     pub fn inputs(&self, t_ref: i64) -> Result<BevInputs> {
+        check_time(t_ref, "reference time")?;
         let cfg = &self.cfg;
         let t0 = Instant::now();
         // --- buffering: snapshots and selection -------------------------------------------

@@ -181,3 +181,19 @@ fn recycled_buffers_carry_nothing_over() {
     let c = p.inputs(500_000).unwrap();
     assert_eq!(c.lidar, a_copy);
 }
+
+#[test]
+fn extreme_timestamps_are_refused_not_overflowed() {
+    let p = Pipeline::new(Config::compact()).unwrap();
+    for t in [i64::MAX, i64::MIN, (1 << 60) + 1] {
+        assert!(matches!(p.push_pose(t, pose_xy_yaw(0.0, 0.0, 0.0)), Err(liranet::Error::InvalidArgument(_))));
+        assert!(matches!(push_lidar(&p, t, &[[1.0, 0.0, 0.0, 0.0]]), Err(liranet::Error::InvalidArgument(_))));
+        assert!(matches!(p.inputs(t), Err(liranet::Error::InvalidArgument(_))));
+    }
+    // The limits themselves work end to end.
+    let t = 1i64 << 60;
+    p.push_pose(t - 100_000, pose_xy_yaw(0.0, 0.0, 0.0)).unwrap();
+    p.push_pose(t, pose_xy_yaw(1.0, 0.0, 0.0)).unwrap();
+    push_lidar(&p, t, &[[1.0, 0.0, 0.0, 0.0]]).unwrap();
+    assert!(p.inputs(t).is_ok());
+}

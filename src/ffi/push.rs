@@ -27,6 +27,9 @@ pub const LIRANET_MAP_F32: u32 = 1;
 pub const LIRANET_MAP_HWC: u32 = 0;
 /// Map layout: planar, `data[(ch * height + row) * width + col]`.
 pub const LIRANET_MAP_CHW: u32 = 1;
+/// Timestamps (µs) beyond ±this are refused with `LIRANET_STATUS_INVALID_ARGUMENT` (2^60).
+pub const LIRANET_MAX_ABS_TIMESTAMP_US: i64 = 1_152_921_504_606_846_976;
+
 /// Largest accepted point stride in bytes.
 pub const LIRANET_MAX_STRIDE: u32 = 4096;
 
@@ -137,6 +140,11 @@ pub struct liranet_map_raster {
     pub data: *const c_void,
     /// Size of `data` in bytes (at least width × height × channels × element size).
     pub data_bytes: usize,
+}
+
+#[test]
+fn timestamp_limit_matches_the_pipeline() {
+    assert_eq!(LIRANET_MAX_ABS_TIMESTAMP_US, crate::pipeline::MAX_ABS_TIMESTAMP_US);
 }
 
 fn scalar(t: u32, what: &str) -> Result<ScalarType, Error> {

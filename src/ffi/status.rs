@@ -16,7 +16,8 @@ pub enum liranet_status {
     /// A required pointer argument was NULL.
     LIRANET_STATUS_NULL_POINTER = 1,
     /// An argument is invalid in a way no more specific code covers (bad enum value, tensor id,
-    /// point buffer shorter than its count, detection at the sensor origin, too many radars).
+    /// point buffer shorter than its count, detection at the sensor origin, too many radars, a
+    /// timestamp beyond ±2^60 µs).
     LIRANET_STATUS_INVALID_ARGUMENT = 2,
     /// The config is not valid JSON or does not match the config schema (unknown or missing field).
     LIRANET_STATUS_CONFIG_PARSE = 3,

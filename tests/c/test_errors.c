@@ -493,6 +493,17 @@ static int test_unknown_scalar_type(void) {
   })
 }
 
+static int test_timestamp_out_of_range(void) {
+  WITH_FIXTURE({
+    double m[16];
+    identity(m);
+    EXPECT(liranet_push_pose(f.ctx, INT64_MAX, m), LIRANET_STATUS_INVALID_ARGUMENT, "outside");
+    liranet_inputs *in = NULL;
+    if (!rc_ && liranet_compute_inputs(f.ctx, INT64_MIN, &in) != LIRANET_STATUS_INVALID_ARGUMENT) rc_ = 1;
+    THEN_USABLE(600000);
+  })
+}
+
 static int test_status_strings(void) {
   for (int s = 0; s <= LIRANET_STATUS_INTERNAL; ++s) {
     CHECK(liranet_status_str((liranet_status)s) != NULL);
@@ -546,6 +557,7 @@ static const test_case TESTS[] = {
     {"missing_weights_file", test_missing_weights_file},
     {"destroyed_context", test_destroyed_context},
     {"unknown_tensor_id", test_unknown_tensor_id},
+    {"timestamp_out_of_range", test_timestamp_out_of_range},
     {"status_strings", test_status_strings},
 };
 
