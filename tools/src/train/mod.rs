@@ -2,3 +2,4 @@
 //! with the network.
 
 pub mod losses;
+pub mod targets;
