@@ -1,0 +1,331 @@
+//! The LiRaNet network (paper §3.3–3.4, appendix): per-modality stems with multi-scale features
+//! from single strided convolutions, concatenated per scale; three inception blocks (branches at
+//! 1×, 2×, 4× down-sampling) at successively coarser resolution and a feature pyramid that brings
+//! them back to the backbone grid; a dense single-stage detection header; and a trajectory header
+//! on rotated actor-centred ROIs predicting a 2D Laplace per waypoint for each mode.
+//!
+//! The backbone grid is the lidar grid at stride 2. Radar features (computed on the radar grid by
+//! [`super::radar::RadarFeatures`]) are resampled to it with nearest interpolation when the grids
+//! differ (nearest: it has a backward on every backend).
+
+use burn::nn::conv::{Conv2d, Conv2dConfig};
+use burn::nn::{Linear, LinearConfig, PaddingConfig2d, Relu};
+use burn::prelude::*;
+use burn::tensor::module::interpolate;
+use burn::tensor::ops::{InterpolateMode, InterpolateOptions};
+
+use super::radar::{RadarFeatures, RadarFeaturesConfig};
+use super::roi::{GridExtent, Roi, rotated_roi_crop};
+
+/// Channels of the dense detection output: logit, dx, dy, sin, cos, ln l, ln w.
+pub const DET_CHANNELS: usize = 7;
+
+/// Network configuration.
+#[derive(Config, Debug)]
+pub struct LiRaNetConfig {
+    /// Lidar occupancy channels (L·Z).
+    pub lidar_channels: usize,
+    /// Map channels.
+    pub map_channels: usize,
+    /// Radar sweeps M; 0 turns radar off (the MultiXNet* baseline).
+    pub radar_sweeps: usize,
+    /// Radar feature channels after temporal fusion.
+    #[config(default = 8)]
+    pub radar_channels: usize,
+    /// Hidden and output width of each per-sweep spatial MLP g^m.
+    #[config(default = 8)]
+    pub radar_spatial: usize,
+    /// Lidar stem channels at the three scales.
+    #[config(default = "[32, 48, 64]")]
+    pub lidar_stem: [usize; 3],
+    /// Map stem channels.
+    #[config(default = 8)]
+    pub map_stem: usize,
+    /// Inception block widths at 1/2, 1/4, 1/8 of the lidar grid.
+    #[config(default = "[32, 48, 64]")]
+    pub blocks: [usize; 3],
+    /// Channels of each inception branch.
+    #[config(default = 24)]
+    pub branch: usize,
+    /// Feature pyramid / backbone output channels.
+    #[config(default = 32)]
+    pub features: usize,
+    /// Future waypoints T.
+    #[config(default = 6)]
+    pub waypoints: usize,
+    /// Trajectory modes (1: single hypothesis).
+    #[config(default = 1)]
+    pub modes: usize,
+    /// ROI side, m (paper: 40).
+    #[config(default = 40.0)]
+    pub roi_size_m: f64,
+    /// ROI samples per side.
+    #[config(default = 16)]
+    pub roi_samples: usize,
+}
+
+/// Conv + ReLU.
+#[derive(Module, Debug)]
+pub struct ConvRelu {
+    conv: Conv2d,
+    act: Relu,
+}
+
+impl ConvRelu {
+    fn new(cin: usize, cout: usize, k: usize, stride: usize, device: &Device) -> Self {
+        let p = k / 2;
+        ConvRelu {
+            conv: Conv2dConfig::new([cin, cout], [k, k]).with_stride([stride, stride]).with_padding(PaddingConfig2d::Explicit(p, p, p, p)).init(device),
+            act: Relu::new(),
+        }
+    }
+    fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        self.act.forward(self.conv.forward(x))
+    }
+}
+
+fn upsample(x: Tensor<4>, hw: [usize; 2]) -> Tensor<4> {
+    if x.dims()[2] == hw[0] && x.dims()[3] == hw[1] {
+        return x;
+    }
+    interpolate(x, InterpolateOptions::new(InterpolateMode::Nearest).with_output_size(hw))
+}
+
+/// An inception block: branches at 1×, 2× and 4× down-sampling of its input, up-sampled back,
+/// concatenated and fused by a 1×1 convolution. The first block takes its three branch inputs from
+/// the multi-scale stem features directly.
+#[derive(Module, Debug)]
+pub struct Inception {
+    b1: ConvRelu,
+    b2: ConvRelu,
+    b4a: ConvRelu,
+    b4b: Option<ConvRelu>,
+    fuse: Conv2d,
+    act: Relu,
+}
+
+impl Inception {
+    fn new(cin: [usize; 3], branch: usize, cout: usize, multi_scale_input: bool, device: &Device) -> Self {
+        let s = if multi_scale_input { 1 } else { 2 };
+        Inception {
+            b1: ConvRelu::new(cin[0], branch, 3, 1, device),
+            b2: ConvRelu::new(cin[1], branch, 3, s, device),
+            b4a: ConvRelu::new(cin[2], branch, 3, s, device),
+            b4b: (!multi_scale_input).then(|| ConvRelu::new(branch, branch, 3, 2, device)),
+            fuse: Conv2dConfig::new([3 * branch, cout], [1, 1]).init(device),
+            act: Relu::new(),
+        }
+    }
+
+    fn forward(&self, x1: Tensor<4>, x2: Tensor<4>, x4: Tensor<4>) -> Tensor<4> {
+        let hw = [x1.dims()[2], x1.dims()[3]];
+        let a = self.b1.forward(x1);
+        let b = upsample(self.b2.forward(x2), hw);
+        let c = self.b4a.forward(x4);
+        let c = match &self.b4b {
+            Some(m) => m.forward(c),
+            None => c,
+        };
+        let c = upsample(c, hw);
+        self.act.forward(self.fuse.forward(Tensor::cat(vec![a, b, c], 1)))
+    }
+}
+
+/// The whole network.
+#[derive(Module, Debug)]
+pub struct LiRaNet {
+    lidar: Vec<ConvRelu>,
+    map: Vec<ConvRelu>,
+    radar: Option<RadarFeatures>,
+    radar_down: Vec<ConvRelu>,
+    block1: Inception,
+    down2: ConvRelu,
+    block2: Inception,
+    down3: ConvRelu,
+    block3: Inception,
+    lateral: Vec<Conv2d>,
+    det_hidden: ConvRelu,
+    det_out: Conv2d,
+    traj_c1: ConvRelu,
+    traj_c2: ConvRelu,
+    traj_fc: Linear,
+    traj_out: Linear,
+    act: Relu,
+    modes: usize,
+    waypoints: usize,
+    roi_size_m: f64,
+    roi_samples: usize,
+}
+
+/// Trajectory header output for N ROIs.
+#[derive(Debug, Clone)]
+pub struct TrajectoryOutput {
+    /// `[N, modes, T, 4]`: x, y (actor frame, m), ln σx, ln σy.
+    pub waypoints: Tensor<4>,
+    /// `[N, modes]` mode logits.
+    pub mode_logits: Tensor<2>,
+}
+
+impl LiRaNetConfig {
+    /// Builds the network on `device`.
+    pub fn init(&self, device: &Device) -> LiRaNet {
+        let [l1, l2, l3] = self.lidar_stem;
+        let r = if self.radar_sweeps > 0 { self.radar_channels } else { 0 };
+        let m = self.map_stem;
+        let c_in = [l1 + m + r, l2 + m + r, l3 + m + r];
+        let [c1, c2, c3] = self.blocks;
+        let f = self.features;
+        let s = self.roi_samples;
+        LiRaNet {
+            lidar: vec![ConvRelu::new(self.lidar_channels, l1, 3, 2, device), ConvRelu::new(l1, l2, 3, 2, device), ConvRelu::new(l2, l3, 3, 2, device)],
+            map: vec![ConvRelu::new(self.map_channels, m, 3, 2, device), ConvRelu::new(m, m, 3, 2, device), ConvRelu::new(m, m, 3, 2, device)],
+            radar: (self.radar_sweeps > 0).then(|| RadarFeaturesConfig::new(self.radar_sweeps).with_output_dim(self.radar_channels).with_hidden(self.radar_spatial).with_spatial_dim(self.radar_spatial).init(device)),
+            radar_down: if self.radar_sweeps > 0 { vec![ConvRelu::new(r, r, 3, 2, device), ConvRelu::new(r, r, 3, 2, device)] } else { vec![] },
+            block1: Inception::new(c_in, self.branch, c1, true, device),
+            down2: ConvRelu::new(c1, c2, 3, 2, device),
+            block2: Inception::new([c2, c2, c2], self.branch, c2, false, device),
+            down3: ConvRelu::new(c2, c3, 3, 2, device),
+            block3: Inception::new([c3, c3, c3], self.branch, c3, false, device),
+            lateral: vec![Conv2dConfig::new([c1, f], [1, 1]).init(device), Conv2dConfig::new([c2, f], [1, 1]).init(device), Conv2dConfig::new([c3, f], [1, 1]).init(device)],
+            det_hidden: ConvRelu::new(f, f, 3, 1, device),
+            det_out: Conv2dConfig::new([f, DET_CHANNELS], [1, 1]).init(device),
+            traj_c1: ConvRelu::new(f, f, 3, 2, device),
+            traj_c2: ConvRelu::new(f, 2 * f, 3, 2, device),
+            traj_fc: LinearConfig::new(2 * f * s.div_ceil(4) * s.div_ceil(4), 256).init(device),
+            traj_out: LinearConfig::new(256, self.modes * (self.waypoints * 4 + 1)).init(device),
+            act: Relu::new(),
+            modes: self.modes,
+            waypoints: self.waypoints,
+            roi_size_m: self.roi_size_m,
+            roi_samples: s,
+        }
+    }
+
+    /// Forward FLOPs (multiply-add = 2) of the dense part for a `[H, W]` lidar grid, a radar grid
+    /// `[Hr, Wr]` with K neighbours, plus `objects` trajectory ROIs.
+    pub fn flops(&self, lidar_hw: [usize; 2], radar_hw: [usize; 2], k: usize, objects: usize) -> u64 {
+        let conv = |cin: usize, cout: usize, kk: usize, hw: [usize; 2]| 2 * (cin * cout * kk * kk * hw[0] * hw[1]) as u64;
+        let half = |hw: [usize; 2]| [hw[0].div_ceil(2), hw[1].div_ceil(2)];
+        let s1 = half(lidar_hw);
+        let s2 = half(s1);
+        let s3 = half(s2);
+        let [l1, l2, l3] = self.lidar_stem;
+        let m = self.map_stem;
+        let r = if self.radar_sweeps > 0 { self.radar_channels } else { 0 };
+        let mut f = conv(self.lidar_channels, l1, 3, s1) + conv(l1, l2, 3, s2) + conv(l2, l3, 3, s3);
+        f += conv(self.map_channels, m, 3, s1) + conv(m, m, 3, s2) + conv(m, m, 3, s3);
+        if r > 0 {
+            let slots = (self.radar_sweeps * radar_hw[0] * radar_hw[1] * k) as u64;
+            let g = self.radar_spatial;
+            f += slots * 2 * (7 * g + g * g) as u64;
+            let cells = (radar_hw[0] * radar_hw[1]) as u64;
+            f += cells * 2 * (self.radar_sweeps * g * r + r * r) as u64;
+            f += conv(r, r, 3, s2) + conv(r, r, 3, s3);
+        }
+        let (b, [c1, c2, c3]) = (self.branch, self.blocks);
+        f += conv(l1 + m + r, b, 3, s1) + conv(l2 + m + r, b, 3, s2) + conv(l3 + m + r, b, 3, s3) + conv(3 * b, c1, 1, s1);
+        let s4 = half(s3);
+        let s5 = half(s4);
+        f += conv(c1, c2, 3, s2) + conv(c2, b, 3, s2) + conv(c2, b, 3, s3) + conv(c2, b, 3, s3) + conv(b, b, 3, s4) + conv(3 * b, c2, 1, s2);
+        f += conv(c2, c3, 3, s3) + conv(c3, b, 3, s3) + conv(c3, b, 3, s4) + conv(c3, b, 3, s4) + conv(b, b, 3, s5) + conv(3 * b, c3, 1, s3);
+        let ft = self.features;
+        f += conv(c1, ft, 1, s1) + conv(c2, ft, 1, s2) + conv(c3, ft, 1, s3);
+        f += conv(ft, ft, 3, s1) + conv(ft, DET_CHANNELS, 1, s1);
+        let s = self.roi_samples;
+        let q = s.div_ceil(2);
+        let per_obj = conv(ft, ft, 3, [q, q]) + conv(ft, 2 * ft, 3, [q.div_ceil(2), q.div_ceil(2)]) + 2 * (2 * ft * q.div_ceil(2) * q.div_ceil(2) * 256) as u64 + 2 * (256 * self.modes * (self.waypoints * 4 + 1)) as u64;
+        f + objects as u64 * per_obj
+    }
+}
+
+impl LiRaNet {
+    /// Dense forward: `lidar [B, L·Z, H, W]`, `radar_features [B, M, Hr, Wr, K, 7]` and
+    /// `radar_mask [B, M, Hr, Wr, K]` (ignored when radar is off), `map [B, C, H, W]` →
+    /// (detection map `[B, 7, H/2, W/2]`, backbone features `[B, F, H/2, W/2]`).
+    pub fn forward(&self, lidar: Tensor<4>, radar_features: Option<(Tensor<6>, Tensor<5>)>, map: Tensor<4>) -> (Tensor<4>, Tensor<4>) {
+        let l1 = self.lidar[0].forward(lidar);
+        let l2 = self.lidar[1].forward(l1.clone());
+        let l3 = self.lidar[2].forward(l2.clone());
+        let m1 = self.map[0].forward(map);
+        let m2 = self.map[1].forward(m1.clone());
+        let m3 = self.map[2].forward(m2.clone());
+        let hw1 = [l1.dims()[2], l1.dims()[3]];
+        let (mut x1, mut x2, mut x3) = (vec![l1, m1], vec![l2, m2], vec![l3, m3]);
+        if let (Some(radar), Some((feats, mask))) = (&self.radar, radar_features) {
+            let r1 = upsample(radar.forward(feats, mask), hw1);
+            let r2 = self.radar_down[0].forward(r1.clone());
+            let r3 = self.radar_down[1].forward(r2.clone());
+            x1.push(r1);
+            x2.push(r2);
+            x3.push(r3);
+        }
+        let b1 = self.block1.forward(Tensor::cat(x1, 1), Tensor::cat(x2, 1), Tensor::cat(x3, 1));
+        let d2 = self.down2.forward(b1.clone());
+        let b2 = self.block2.forward(d2.clone(), d2.clone(), d2);
+        let d3 = self.down3.forward(b2.clone());
+        let b3 = self.block3.forward(d3.clone(), d3.clone(), d3);
+        // Feature pyramid: top-down, nearest up-sampling, lateral 1×1 convolutions.
+        let p3 = self.lateral[2].forward(b3);
+        let p2 = self.lateral[1].forward(b2.clone()) + upsample(p3, [b2.dims()[2], b2.dims()[3]]);
+        let p1 = self.act.forward(self.lateral[0].forward(b1) + upsample(p2, hw1));
+        let det = self.det_out.forward(self.det_hidden.forward(p1.clone()));
+        (det, p1)
+    }
+
+    /// Trajectory header on rotated ROIs of the backbone features (`extent`: the backbone grid's
+    /// metric extent).
+    pub fn trajectories(&self, features: Tensor<4>, extent: GridExtent, rois: &[Roi]) -> TrajectoryOutput {
+        let device = features.device();
+        let n = rois.len();
+        let (m, t) = (self.modes, self.waypoints);
+        if n == 0 {
+            return TrajectoryOutput { waypoints: Tensor::zeros([0, m, t, 4], &device), mode_logits: Tensor::zeros([0, m], &device) };
+        }
+        let crops = rotated_roi_crop(features, extent, rois, self.roi_size_m, self.roi_samples);
+        let x = self.traj_c2.forward(self.traj_c1.forward(crops));
+        let [_, c, h, w] = x.dims();
+        let x = self.act.forward(self.traj_fc.forward(x.reshape([n, c * h * w])));
+        let out = self.traj_out.forward(x); // [N, m·(4T + 1)]
+        let wp = out.clone().slice([0..n, 0..m * t * 4]).reshape([n, m, t, 4]);
+        let logits = out.slice([0..n, m * t * 4..m * (t * 4 + 1)]);
+        TrajectoryOutput { waypoints: wp, mode_logits: logits }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tiny(radar: usize) -> LiRaNetConfig {
+        LiRaNetConfig::new(10, 3, radar).with_lidar_stem([8, 8, 8]).with_map_stem(4).with_blocks([8, 8, 8]).with_branch(4).with_features(8).with_radar_channels(4).with_roi_samples(8)
+    }
+
+    #[test]
+    fn dense_and_trajectory_shapes_with_and_without_radar() {
+        let d = Device::flex();
+        for radar in [0, 2] {
+            let net = tiny(radar).init(&d);
+            let lidar = Tensor::<4>::zeros([1, 10, 32, 32], &d);
+            let map = Tensor::<4>::zeros([1, 3, 32, 32], &d);
+            let rf = (radar > 0).then(|| (Tensor::<6>::zeros([1, 2, 8, 8, 1, 7], &d), Tensor::<5>::zeros([1, 2, 8, 8, 1], &d)));
+            let (det, feats) = net.forward(lidar, rf, map);
+            assert_eq!(det.dims(), [1, DET_CHANNELS, 16, 16]);
+            assert_eq!(feats.dims(), [1, 8, 16, 16]);
+            let ext = GridExtent { x_min: -6.4, x_max: 6.4, y_min: -6.4, y_max: 6.4 };
+            let out = net.trajectories(feats, ext, &[Roi { batch: 0, x: 1.0, y: 0.5, yaw: 0.3 }, Roi { batch: 0, x: -2.0, y: 0.0, yaw: 2.0 }]);
+            assert_eq!(out.waypoints.dims(), [2, 1, 6, 4]);
+            assert_eq!(out.mode_logits.dims(), [2, 1]);
+        }
+    }
+
+    #[test]
+    fn compact_preset_network_fits_the_flop_budget() {
+        // The compact preset: 30 occupancy channels on 200 × 200, radar 100 × 100 × K = 1, 3 map
+        // channels; budget 1.4 GFLOP (≈ 40 ms at the 36 GFLOP/s measured for flex on 2 cores).
+        let with = LiRaNetConfig::new(30, 3, 5).flops([200, 200], [100, 100], 1, 30);
+        let without = LiRaNetConfig::new(30, 3, 0).flops([200, 200], [100, 100], 1, 30);
+        println!("compact network: {with} FLOP with radar, {without} without");
+        assert!(with < 1_400_000_000, "{with} FLOP");
+        assert!(with > without && (with - without) as f64 / (without as f64) < 0.15, "radar adds {}", with - without);
+    }
+}
