@@ -188,7 +188,15 @@ impl LiRaNetConfig {
             block3: Inception::new([c3, c3, c3], self.branch, c3, false, device),
             lateral: vec![Conv2dConfig::new([c1, f], [1, 1]).init(device), Conv2dConfig::new([c2, f], [1, 1]).init(device), Conv2dConfig::new([c3, f], [1, 1]).init(device)],
             det_hidden: ConvRelu::new(f, f, 3, 1, device),
-            det_out: Conv2dConfig::new([f, DET_CHANNELS], [1, 1]).init(device),
+            det_out: {
+                // RetinaNet prior: the class logit starts at σ⁻¹(0.01) so that the focal loss of
+                // the ~10⁴ background cells does not swamp the first steps.
+                let mut c = Conv2dConfig::new([f, DET_CHANNELS], [1, 1]).init(device);
+                let mut b = vec![0f32; DET_CHANNELS];
+                b[0] = -(99f32.ln());
+                c.bias = Some(burn::module::Param::from_tensor(Tensor::<1>::from_floats(b.as_slice(), device)));
+                c
+            },
             traj_c1: ConvRelu::new(f, f, 3, 2, device),
             traj_c2: ConvRelu::new(f, 2 * f, 3, 2, device),
             traj_fc: LinearConfig::new(2 * f * s.div_ceil(4) * s.div_ceil(4), 256).init(device),

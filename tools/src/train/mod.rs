@@ -3,3 +3,4 @@
 
 pub mod losses;
 pub mod targets;
+pub mod trainer;

@@ -1,0 +1,188 @@
+//! End-to-end training step: L = L_det + λ L_traj with L_det = focal + α · smooth L1 (paper
+//! §3.5); trajectories are trained on ROIs at the ground-truth boxes (teacher forcing), a single
+//! hypothesis with the Laplace KL per waypoint.
+
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::prelude::*;
+
+use liranet::Config as RuntimeConfig;
+use liranet::model::input::batch;
+use liranet::model::network::{LiRaNet, LiRaNetConfig};
+use liranet::model::roi::{GridExtent, Roi};
+
+use super::losses::{focal_loss, laplace_kl, smooth_l1};
+use super::targets::{DetGrid, FrameTargets, frame_targets};
+use crate::sim::dataset::Sample;
+
+/// Loss weights and optimiser settings.
+#[derive(Debug, Clone, Copy)]
+pub struct TrainSettings {
+    /// α: box regression weight.
+    pub alpha: f32,
+    /// λ: trajectory weight.
+    pub lambda: f32,
+    /// Ground-truth Laplace scale for the KL, m.
+    pub b_gt: f32,
+    /// Learning rate.
+    pub lr: f64,
+}
+
+impl Default for TrainSettings {
+    fn default() -> Self {
+        TrainSettings { alpha: 1.0, lambda: 0.5, b_gt: 0.2, lr: 4e-4 }
+    }
+}
+
+/// The loss parts of one step.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LossParts {
+    /// Focal classification loss per positive.
+    pub cls: f32,
+    /// Box regression loss per positive.
+    pub reg: f32,
+    /// Trajectory KL per positive.
+    pub traj: f32,
+    /// Weighted total.
+    pub total: f32,
+}
+
+/// The network config that matches a runtime config.
+pub fn network_config(cfg: &RuntimeConfig) -> LiRaNetConfig {
+    let d = cfg.dims();
+    let radar = if cfg.radar.enabled { cfg.radar.sweeps } else { 0 };
+    LiRaNetConfig::new(cfg.lidar.sweeps * d.z_bins, cfg.map.channels, radar).with_waypoints(cfg.waypoints())
+}
+
+/// The detection grid (backbone resolution, stride 2 of the lidar grid).
+pub fn det_grid(cfg: &RuntimeConfig) -> DetGrid {
+    let d = cfg.dims();
+    DetGrid { x_min: cfg.lidar.x_min, y_min: cfg.lidar.y_min, res: 2.0 * cfg.lidar.resolution_m, height: d.height.div_ceil(2), width: d.width.div_ceil(2) }
+}
+
+/// The backbone grid's metric extent.
+pub fn extent(cfg: &RuntimeConfig) -> GridExtent {
+    let g = det_grid(cfg);
+    GridExtent { x_min: g.x_min, x_max: g.x_min + g.width as f64 * g.res, y_min: g.y_min, y_max: g.y_min + g.height as f64 * g.res }
+}
+
+/// Loss of `net` on `samples` (forward only; call `.backward()` on the result to train).
+pub fn loss(net: &LiRaNet, cfg: &RuntimeConfig, samples: &[&Sample], settings: &TrainSettings, device: &Device) -> (Tensor<1>, LossParts) {
+    let grid = det_grid(cfg);
+    let targets: Vec<FrameTargets> = samples.iter().map(|s| frame_targets(&s.labels, &grid)).collect();
+    let inputs = batch(&samples.iter().map(|s| &s.inputs).collect::<Vec<_>>(), device);
+    let (det, feats) = net.forward(inputs.lidar, inputs.radar, inputs.map);
+    let [b, _, h, w] = det.dims();
+    let cls_t: Vec<f32> = targets.iter().flat_map(|t| t.cls.iter().copied()).collect();
+    let cls_t = Tensor::<3>::from_data(TensorData::new(cls_t, [b, h, w]), device);
+    let logits = det.clone().slice([0..b, 0..1, 0..h, 0..w]).reshape([b, h, w]);
+    let npos: usize = targets.iter().map(|t| t.objects.len()).sum();
+    let norm = npos.max(1) as f32;
+    let l_cls = focal_loss(logits, cls_t, 0.25, 2.0).div_scalar(norm);
+    let mut total = l_cls.clone();
+    let mut parts = LossParts { cls: l_cls.clone().into_scalar::<f32>(), ..Default::default() };
+    if npos > 0 {
+        // Rows of positive cells in [B·H·W, 6].
+        let rows: Vec<i64> = targets.iter().enumerate().flat_map(|(bi, t)| t.objects.iter().map(move |o| (bi * h * w + o.cell) as i64)).collect();
+        let reg_t: Vec<f32> = targets.iter().flat_map(|t| t.objects.iter().flat_map(|o| o.reg)).collect();
+        let reg = det.slice([0..b, 1..7, 0..h, 0..w]).permute([0, 2, 3, 1]).reshape([b * h * w, 6]);
+        let reg = reg.select(0, Tensor::<1, Int>::from_data(TensorData::new(rows, [npos]), device));
+        let reg_t = Tensor::<2>::from_data(TensorData::new(reg_t, [npos, 6]), device);
+        let l_reg = smooth_l1(reg, reg_t, 1.0).div_scalar(norm);
+        // Trajectories on ROIs at the ground-truth boxes.
+        let rois: Vec<Roi> = targets.iter().enumerate().flat_map(|(bi, t)| t.objects.iter().map(move |o| Roi { batch: bi, x: o.bbox[0], y: o.bbox[1], yaw: o.bbox[2] })).collect();
+        let tw = cfg.waypoints();
+        let out = net.trajectories(feats, extent(cfg), &rois);
+        let mut gt = Vec::with_capacity(npos * tw * 2);
+        let mut valid = Vec::with_capacity(npos * tw * 2);
+        for t in &targets {
+            for o in &t.objects {
+                for k in 0..tw {
+                    let f = o.future.get(k).copied().flatten();
+                    let p = f.unwrap_or([0.0, 0.0]);
+                    gt.extend_from_slice(&p);
+                    let v = if f.is_some() { 1.0 } else { 0.0 };
+                    valid.extend_from_slice(&[v, v]);
+                }
+            }
+        }
+        let gt = Tensor::<3>::from_data(TensorData::new(gt, [npos, tw, 2]), device);
+        let valid = Tensor::<3>::from_data(TensorData::new(valid, [npos, tw, 2]), device);
+        let wp = out.waypoints.slice([0..npos, 0..1, 0..tw, 0..4]).reshape([npos, tw, 4]);
+        let mu = wp.clone().slice([0..npos, 0..tw, 0..2]);
+        let log_b = wp.slice([0..npos, 0..tw, 2..4]).clamp(-5.0, 5.0);
+        // Invalid waypoints: replace prediction by the truth so their KL term is a constant.
+        let mu = mu.clone() * valid.clone() + gt.clone() * valid.clone().neg().add_scalar(1.0);
+        let log_b = log_b.clone() * valid.clone() + valid.neg().add_scalar(1.0).mul_scalar(settings.b_gt.ln());
+        let l_traj = laplace_kl(mu, log_b, gt, settings.b_gt).div_scalar(norm);
+        parts.reg = l_reg.clone().into_scalar::<f32>();
+        parts.traj = l_traj.clone().into_scalar::<f32>();
+        total = total + l_reg.mul_scalar(settings.alpha) + l_traj.mul_scalar(settings.lambda);
+    }
+    parts.total = total.clone().into_scalar::<f32>();
+    (total, parts)
+}
+
+/// Adam over the network.
+pub type NetOptimizer = ModuleOptimizer;
+
+/// A fresh Adam optimiser.
+pub fn optimizer() -> NetOptimizer {
+    AdamConfig::new().init()
+}
+
+/// One optimisation step on `samples`; returns the updated network and the loss parts.
+pub fn step(net: LiRaNet, optim: &mut NetOptimizer, cfg: &RuntimeConfig, samples: &[&Sample], settings: &TrainSettings, device: &Device) -> (LiRaNet, LossParts) {
+    let (l, parts) = loss(&net, cfg, samples, settings, device);
+    let grads = GradientsParams::from_grads(l.backward(), &net);
+    (optim.step(settings.lr, net, grads), parts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::dataset::samples;
+    use crate::sim::scene::{Scene, SceneConfig};
+
+    /// A tiny runtime config: 24 m square at 0.4 m, 2 lidar sweeps × 3 z bins, 2 radar sweeps.
+    fn tiny() -> RuntimeConfig {
+        let mut c = RuntimeConfig::compact();
+        (c.lidar.x_min, c.lidar.x_max, c.lidar.y_min, c.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
+        c.lidar.z_resolution_m = 2.0;
+        c.lidar.sweeps = 2;
+        c.radar.sweeps = 2;
+        c.radar.history_s = 0.2;
+        c
+    }
+
+    #[test]
+    fn a_few_dozen_steps_lower_the_loss() {
+        let cfg = tiny();
+        let scene = Scene::simulate(&SceneConfig::new(4, 3.0));
+        let data = samples(&scene, &cfg, 0.5, 10).unwrap();
+        let with_objects: Vec<&Sample> = data.iter().filter(|s| !frame_targets(&s.labels, &det_grid(&cfg)).objects.is_empty()).collect();
+        assert!(with_objects.len() >= 2, "need frames with vehicles near the ego");
+        let batch: Vec<&Sample> = with_objects.into_iter().take(2).collect();
+        let device = Device::flex().autodiff();
+        device.seed(1);
+        let mut ncfg = network_config(&cfg);
+        ncfg.lidar_stem = [8, 8, 8];
+        ncfg.blocks = [8, 8, 8];
+        ncfg.branch = 4;
+        ncfg.features = 8;
+        ncfg.roi_samples = 8;
+        let mut net = ncfg.init(&device);
+        let mut optim = optimizer();
+        let settings = TrainSettings { lr: 2e-3, ..TrainSettings::default() };
+        let mut first = None;
+        let mut last = LossParts::default();
+        for _ in 0..30 {
+            let (n, parts) = step(net, &mut optim, &cfg, &batch, &settings, &device);
+            net = n;
+            first.get_or_insert(parts);
+            last = parts;
+        }
+        let first = first.unwrap();
+        println!("loss {first:?} → {last:?}");
+        assert!(last.total < 0.7 * first.total, "loss {:.3} → {:.3} ({first:?} → {last:?})", first.total, last.total);
+    }
+}
