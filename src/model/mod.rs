@@ -6,3 +6,4 @@ pub mod input;
 pub mod network;
 pub mod radar;
 pub mod roi;
+pub mod weights;

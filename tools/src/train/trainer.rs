@@ -46,11 +46,9 @@ pub struct LossParts {
     pub total: f32,
 }
 
-/// The network config that matches a runtime config.
+/// The network config that matches a runtime config (see [`LiRaNetConfig::for_runtime`]).
 pub fn network_config(cfg: &RuntimeConfig) -> LiRaNetConfig {
-    let d = cfg.dims();
-    let radar = if cfg.radar.enabled { cfg.radar.sweeps } else { 0 };
-    LiRaNetConfig::new(cfg.lidar.sweeps * d.z_bins, cfg.map.channels, radar).with_waypoints(cfg.waypoints())
+    LiRaNetConfig::for_runtime(cfg)
 }
 
 /// The detection grid (backbone resolution, stride 2 of the lidar grid).

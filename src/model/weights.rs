@@ -1,0 +1,169 @@
+//! Model weights: safetensors files written through burn-store, whose metadata carries a format
+//! version, the runtime config the model was trained for and the network config. Loading refuses
+//! — with a message saying what differs, never a panic, never a partial load taken as success — a
+//! file whose format, config, tensor names, shapes or dtypes do not match.
+
+use burn::prelude::*;
+use burn::store::{ModuleSnapshot, SafetensorsStore};
+
+use crate::config::Config as RuntimeConfig;
+use crate::error::{Error, Result};
+
+use super::network::{LiRaNet, LiRaNetConfig};
+
+/// Weights file format version (metadata key `liranet.format_version`).
+pub const WEIGHTS_FORMAT_VERSION: u32 = 1;
+
+impl LiRaNetConfig {
+    /// The network shape a runtime config implies (input channels, radar on/off, waypoints).
+    pub fn for_runtime(cfg: &RuntimeConfig) -> Self {
+        let d = cfg.dims();
+        let radar = if cfg.radar.enabled { cfg.radar.sweeps } else { 0 };
+        LiRaNetConfig::new(cfg.lidar.sweeps * d.z_bins, cfg.map.channels, radar).with_waypoints(cfg.waypoints())
+    }
+}
+
+/// The part of a runtime config a trained model depends on (grids, history, association,
+/// prediction), as JSON; buffer limits, device and name may differ freely.
+fn model_relevant(cfg: &RuntimeConfig) -> serde_json::Value {
+    let mut v = serde_json::to_value(cfg).expect("config serialises");
+    for k in ["name", "device", "buffer"] {
+        v.as_object_mut().unwrap().remove(k);
+    }
+    for (section, keys) in [("lidar", &["max_points_per_sweep"][..]), ("radar", &["max_points_per_frame", "max_points_per_sweep"][..]), ("map", &["max_pixels"][..])] {
+        for k in keys {
+            v[section].as_object_mut().unwrap().remove(*k);
+        }
+    }
+    v
+}
+
+fn differences(a: &serde_json::Value, b: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    match (a, b) {
+        (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
+            for (k, va) in x {
+                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                match y.get(k) {
+                    Some(vb) => differences(va, vb, &p, out),
+                    None => out.push(format!("{p} (missing in the context config)")),
+                }
+            }
+        }
+        _ if a != b => out.push(format!("{path}: weights {a}, context {b}")),
+        _ => {}
+    }
+}
+
+/// Saves `net` with its configs in the metadata.
+pub fn save(net: &LiRaNet, net_cfg: &LiRaNetConfig, cfg: &RuntimeConfig, path: &std::path::Path) -> Result<()> {
+    let mut store = SafetensorsStore::from_file(path)
+        .metadata("liranet.format_version", WEIGHTS_FORMAT_VERSION.to_string())
+        .metadata("liranet.config", serde_json::to_string(cfg).expect("config serialises"))
+        .metadata("liranet.network", serde_json::to_string(net_cfg).map_err(|e| Error::Internal(e.to_string()))?)
+        .overwrite(true);
+    net.save_into(&mut store).map_err(|e| Error::Weights(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Loads weights for a context with config `cfg` onto `device`.
+pub fn load(path: &std::path::Path, cfg: &RuntimeConfig, device: &Device) -> Result<(LiRaNet, LiRaNetConfig)> {
+    let bytes = std::fs::read(path).map_err(|e| Error::Weights(format!("cannot read weights file {}: {e}", path.display())))?;
+    load_bytes(bytes, &path.display().to_string(), cfg, device)
+}
+
+/// As [`load`], from bytes; `what` names the source in messages.
+pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Device) -> Result<(LiRaNet, LiRaNetConfig)> {
+    let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes).map_err(|e| Error::Weights(format!("{what}: not a safetensors file: {e}")))?;
+    let md = meta.metadata().clone().unwrap_or_default();
+    let get = |k: &str| md.get(k).ok_or_else(|| Error::Weights(format!("{what}: metadata lacks {k} (not a liranet weights file?)")));
+    let ver = get("liranet.format_version")?;
+    if ver.parse::<u32>().ok() != Some(WEIGHTS_FORMAT_VERSION) {
+        return Err(Error::Weights(format!("{what}: weights format version {ver}, this library reads {WEIGHTS_FORMAT_VERSION}")));
+    }
+    let trained: RuntimeConfig = serde_json::from_str(get("liranet.config")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.config metadata: {e}")))?;
+    let mut diffs = Vec::new();
+    differences(&model_relevant(&trained), &model_relevant(cfg), "", &mut diffs);
+    if !diffs.is_empty() {
+        return Err(Error::Weights(format!("{what}: trained for another config: {}", diffs.join("; "))));
+    }
+    let net_cfg: LiRaNetConfig = serde_json::from_str(get("liranet.network")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.network metadata: {e}")))?;
+    let want = LiRaNetConfig::for_runtime(cfg);
+    if (net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints) != (want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints) {
+        return Err(Error::Weights(format!(
+            "{what}: network inputs (lidar {}, map {}, radar sweeps {}, waypoints {}) do not match the config's ({}, {}, {}, {})",
+            net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints, want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints
+        )));
+    }
+    let mut net = net_cfg.init(device);
+    let mut store = SafetensorsStore::from_bytes(Some(bytes));
+    let r = net.load_from(&mut store).map_err(|e| Error::Weights(format!("{what}: {e}")))?;
+    let mut problems: Vec<String> = r.errors.iter().map(|e| e.to_string()).collect();
+    problems.extend(r.missing.iter().map(|(p, _)| format!("missing tensor {p}")));
+    problems.extend(r.unused.iter().map(|p| format!("unexpected tensor {p}")));
+    if !problems.is_empty() {
+        let n = problems.len();
+        problems.truncate(5);
+        return Err(Error::Weights(format!("{what}: {n} problem(s): {}", problems.join("; "))));
+    }
+    Ok((net, net_cfg))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small(cfg: &RuntimeConfig) -> LiRaNetConfig {
+        LiRaNetConfig::for_runtime(cfg).with_lidar_stem([4, 4, 4]).with_blocks([4, 4, 4]).with_branch(2).with_features(4).with_roi_samples(4)
+    }
+
+    fn tiny_runtime() -> RuntimeConfig {
+        let mut c = RuntimeConfig::compact();
+        (c.lidar.x_min, c.lidar.x_max, c.lidar.y_min, c.lidar.y_max) = (-6.4, 6.4, -6.4, 6.4);
+        c
+    }
+
+    #[test]
+    fn save_load_gives_identical_outputs_and_mismatches_are_refused() {
+        let d = Device::flex();
+        let cfg = tiny_runtime();
+        let ncfg = small(&cfg);
+        let net = ncfg.init(&d);
+        let dir = std::env::temp_dir().join(format!("liranet-w-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("w.safetensors");
+        save(&net, &ncfg, &cfg, &p).unwrap();
+        let (back, _) = load(&p, &cfg, &d).unwrap();
+        let dims = cfg.dims();
+        let lidar = Tensor::<4>::random([1, ncfg.lidar_channels, dims.height, dims.width], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
+        let map = Tensor::<4>::random([1, 3, dims.height, dims.width], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
+        let rf = || Some((Tensor::<6>::ones([1, 5, dims.radar_height, dims.radar_width, 1, 7], &d), Tensor::<5>::ones([1, 5, dims.radar_height, dims.radar_width, 1], &d)));
+        let a = net.forward(lidar.clone(), rf(), map.clone()).0.into_data().try_to_vec::<f32>().unwrap();
+        let b = back.forward(lidar, rf(), map).0.into_data().try_to_vec::<f32>().unwrap();
+        assert_eq!(a, b, "save → load must give identical outputs");
+        // Another grid: refused, naming the field.
+        let mut other = cfg.clone();
+        other.lidar.resolution_m = 0.2;
+        let e = load(&p, &other, &d).unwrap_err();
+        assert!(matches!(&e, Error::Weights(m) if m.contains("lidar.resolution_m")), "{e}");
+        // Buffer limits and the device may differ.
+        let mut same = cfg.clone();
+        same.buffer.max_poses = 100;
+        same.lidar.max_points_per_sweep = 10;
+        assert!(load(&p, &same, &d).is_ok());
+        // Radar off: the network inputs differ (and the config's radar.enabled).
+        let mut off = cfg.clone();
+        off.radar.enabled = false;
+        assert!(matches!(load(&p, &off, &d), Err(Error::Weights(_))));
+        // A file of garbage, and a truncated file.
+        std::fs::write(dir.join("bad"), b"not a model").unwrap();
+        assert!(matches!(load(&dir.join("bad"), &cfg, &d), Err(Error::Weights(_))));
+        let bytes = std::fs::read(&p).unwrap();
+        std::fs::write(dir.join("trunc"), &bytes[..bytes.len() / 2]).unwrap();
+        assert!(matches!(load(&dir.join("trunc"), &cfg, &d), Err(Error::Weights(_))));
+        // A file whose tensors have other shapes under the same names: widths changed in the metadata.
+        let wide = small(&cfg).with_features(6);
+        save(&wide.init(&d), &ncfg, &cfg, &dir.join("shapes")).unwrap();
+        let e = load(&dir.join("shapes"), &cfg, &d).unwrap_err();
+        assert!(matches!(&e, Error::Weights(m) if m.contains("hape")), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
