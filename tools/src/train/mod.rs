@@ -2,5 +2,6 @@
 //! with the network.
 
 pub mod losses;
+pub mod store;
 pub mod targets;
 pub mod trainer;

@@ -6,7 +6,7 @@ use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 
 use liranet::Config as RuntimeConfig;
-use liranet::model::input::batch;
+use liranet::model::input::{ModelInputs, batch};
 use liranet::model::network::{LiRaNet, LiRaNetConfig};
 use liranet::model::roi::{GridExtent, Roi};
 
@@ -68,6 +68,11 @@ pub fn loss(net: &LiRaNet, cfg: &RuntimeConfig, samples: &[&Sample], settings: &
     let grid = det_grid(cfg);
     let targets: Vec<FrameTargets> = samples.iter().map(|s| frame_targets(&s.labels, &grid)).collect();
     let inputs = batch(&samples.iter().map(|s| &s.inputs).collect::<Vec<_>>(), device);
+    loss_on(net, cfg, inputs, &targets, settings, device)
+}
+
+/// Loss of `net` on a prepared batch and its targets.
+pub fn loss_on(net: &LiRaNet, cfg: &RuntimeConfig, inputs: ModelInputs, targets: &[FrameTargets], settings: &TrainSettings, device: &Device) -> (Tensor<1>, LossParts) {
     let (det, feats) = net.forward(inputs.lidar, inputs.radar, inputs.map);
     let [b, _, h, w] = det.dims();
     let cls_t: Vec<f32> = targets.iter().flat_map(|t| t.cls.iter().copied()).collect();
@@ -92,7 +97,7 @@ pub fn loss(net: &LiRaNet, cfg: &RuntimeConfig, samples: &[&Sample], settings: &
         let out = net.trajectories(feats, extent(cfg), &rois);
         let mut gt = Vec::with_capacity(npos * tw * 2);
         let mut valid = Vec::with_capacity(npos * tw * 2);
-        for t in &targets {
+        for t in targets {
             for o in &t.objects {
                 for k in 0..tw {
                     let f = o.future.get(k).copied().flatten();
@@ -126,6 +131,13 @@ pub type NetOptimizer = ModuleOptimizer;
 /// A fresh Adam optimiser.
 pub fn optimizer() -> NetOptimizer {
     AdamConfig::new().init()
+}
+
+/// One optimisation step on a prepared batch.
+pub fn step_on(net: LiRaNet, optim: &mut NetOptimizer, cfg: &RuntimeConfig, inputs: ModelInputs, targets: &[FrameTargets], settings: &TrainSettings, lr: f64, device: &Device) -> (LiRaNet, LossParts) {
+    let (l, parts) = loss_on(&net, cfg, inputs, targets, settings, device);
+    let grads = GradientsParams::from_grads(l.backward(), &net);
+    (optim.step(lr, net, grads), parts)
 }
 
 /// One optimisation step on `samples`; returns the updated network and the loss parts.
