@@ -1,7 +1,10 @@
-//! Decode stage (post-processing): rotated bird's-eye-view boxes, their exact IoU, top-k and
-//! rotated-box non-maximum suppression. The network heads (issue 4) feed this stage; the
-//! evaluation (issue 5) reuses the same IoU for matching.
+//! Decode stage (post-processing): rotated bird's-eye-view boxes and their exact IoU, top-k and
+//! rotated-box non-maximum suppression, and the decoding of the network's dense detection map and
+//! trajectory header into detections with multi-modal trajectories in the reference frame. The
+//! evaluation reuses the same IoU for matching.
 
 mod boxes;
+mod detections;
 
 pub use boxes::{BevBox, nms_rotated, polygon_area, rotated_iou, top_k};
+pub use detections::{DecodeConfig, Detection, Mode, Waypoint, decode_boxes, decode_trajectories};

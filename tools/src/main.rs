@@ -54,6 +54,44 @@ enum Cmd {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Train LiRaNet end to end on simulated scenes (resumes from OUT's checkpoint).
+    Train {
+        /// Runtime config: a preset name or a JSON file.
+        #[arg(long, default_value = "compact")]
+        config: String,
+        /// Train the lidar + map baseline (radar off).
+        #[arg(long)]
+        radar_off: bool,
+        /// Training scene seeds: "A..B" (B exclusive) or "a,b,c".
+        #[arg(long, default_value = "1000..1008")]
+        seeds: String,
+        /// Seconds per scene.
+        #[arg(long, default_value_t = 20.0)]
+        seconds: f64,
+        /// Use every n-th lidar frame.
+        #[arg(long, default_value_t = 4)]
+        every: usize,
+        /// Optimisation steps.
+        #[arg(long, default_value_t = 2000)]
+        steps: usize,
+        /// Samples per step.
+        #[arg(long, default_value_t = 2)]
+        batch: usize,
+        /// Initial learning rate (paper: 4e-4).
+        #[arg(long, default_value_t = 4e-4)]
+        lr: f64,
+        /// Seed of initialisation and batch order.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Steps between checkpoints.
+        #[arg(long, default_value_t = 50)]
+        checkpoint_every: usize,
+        /// Output directory (checkpoint, state, final model).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Print parameter counts and FLOPs of the presets' networks.
+    Info,
     /// Print a preset's config JSON, or validate a config file, or print tensor shapes.
     Config {
         /// Preset name (compact, nuscenes_paper).
@@ -78,6 +116,17 @@ fn bar(total: u64, what: &str) -> ProgressBar {
     pb.set_style(ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {elapsed_precise}").unwrap().progress_chars("=> "));
     pb.set_message(what.to_string());
     pb
+}
+
+fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
+    if let Some((a, b)) = s.split_once("..") {
+        let (a, b): (u64, u64) = (a.trim().parse().map_err(|e| format!("--seeds {s:?}: {e}"))?, b.trim().parse().map_err(|e| format!("--seeds {s:?}: {e}"))?);
+        if b <= a {
+            return Err(format!("--seeds {s:?}: empty range"));
+        }
+        return Ok((a..b).collect());
+    }
+    s.split(',').map(|x| x.trim().parse::<u64>().map_err(|e| format!("--seeds {s:?}: {e}"))).collect()
 }
 
 fn main() {
@@ -144,6 +193,62 @@ fn main() {
                         println!("wrote {}", path.display());
                     }
                     k += 1;
+                }
+            }
+        }
+        Cmd::Train { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, out } => {
+            let mut cfg = Config::preset(&config)
+                .map(Ok)
+                .unwrap_or_else(|| std::fs::read_to_string(&config).map_err(|e| format!("{config}: {e}")).and_then(|s| Config::from_json(&s).map_err(|e| e.to_string())))
+                .unwrap_or_else(|e| fail(e));
+            if radar_off {
+                cfg.radar.enabled = false;
+            }
+            let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
+            if steps == 0 || batch == 0 || every == 0 || !(lr.is_finite() && lr > 0.0) {
+                fail("--steps, --batch and --every must be > 0 and --lr a positive number");
+            }
+            let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every };
+            std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
+            std::fs::write(out.join("recipe.json"), serde_json::to_string_pretty(&recipe).unwrap()).unwrap_or_else(|e| fail(e));
+            let pb = bar(steps as u64, "training");
+            let mut avg = [0f32; 4];
+            let r = liranet_tools::train::run::train(
+                &recipe,
+                &out,
+                &mut |s, p| {
+                    let k = 0.05;
+                    for (a, v) in avg.iter_mut().zip([p.cls, p.reg, p.traj, p.total]) {
+                        *a = if *a == 0.0 { v } else { (1.0 - k) * *a + k * v };
+                    }
+                    pb.set_position(s as u64);
+                    pb.set_message(format!("cls {:.3} reg {:.3} traj {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[3]));
+                },
+                &mut |m| pb.println(m),
+            );
+            pb.finish();
+            match r {
+                Ok(p) => println!("wrote {}", p.display()),
+                Err(e) => fail(e),
+            }
+        }
+        Cmd::Info => {
+            use burn::module::Module;
+            use liranet::model::network::LiRaNetConfig;
+            let device = burn::prelude::Device::flex();
+            println!("| preset | radar | parameters | dense GFLOP | + per object (MFLOP) |");
+            println!("|---|---|---|---|---|");
+            for name in ["compact", "nuscenes_paper"] {
+                let cfg = Config::preset(name).unwrap();
+                let d = cfg.dims();
+                for radar in [true, false] {
+                    let mut c = cfg.clone();
+                    c.radar.enabled = radar;
+                    let n = LiRaNetConfig::for_runtime(&c);
+                    let params = n.init(&device).num_params();
+                    let dense = n.flops([d.height, d.width], [d.radar_height, d.radar_width], c.radar.neighbors, 0);
+                    let per = n.flops([d.height, d.width], [d.radar_height, d.radar_width], c.radar.neighbors, 1) - dense;
+                    println!("| {name} | {} | {params} | {:.2} | {:.2} |", if radar { "on" } else { "off" }, dense as f64 / 1e9, per as f64 / 1e6);
                 }
             }
         }

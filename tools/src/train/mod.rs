@@ -2,6 +2,7 @@
 //! with the network.
 
 pub mod losses;
+pub mod run;
 pub mod store;
 pub mod targets;
 pub mod trainer;

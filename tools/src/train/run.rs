@@ -1,0 +1,173 @@
+//! `liranet train`: simulate the training scenes, then Adam with the paper's schedule shape (the
+//! learning rate drops ×0.1 at 75 % and again at 95 % of the steps, as 1.5 and 1.9 of 2 epochs),
+//! checkpointing so that a run resumes after an interruption (weights and step; Adam's moment
+//! estimates restart from zero on resume). Batches are drawn from a seeded generator keyed by the
+//! step, so a resumed run sees the same batches as an uninterrupted one.
+
+use std::path::{Path, PathBuf};
+
+use burn::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use liranet::Config as RuntimeConfig;
+use liranet::model::network::LiRaNetConfig;
+use liranet::model::weights;
+
+use super::store::{CompactSample, expand};
+use super::targets::frame_targets;
+use super::trainer::{LossParts, TrainSettings, det_grid, optimizer, step_on};
+use crate::sim::dataset::samples;
+use crate::sim::rng::Rng;
+use crate::sim::scene::{Scene, SceneConfig};
+
+/// A training run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Recipe {
+    /// Runtime config the model is for.
+    pub config: RuntimeConfig,
+    /// Simulator seeds of the training scenes.
+    pub seeds: Vec<u64>,
+    /// Seconds per scene.
+    pub seconds: f64,
+    /// Take every n-th lidar frame (2 = 10 Hz).
+    pub every: usize,
+    /// Optimisation steps.
+    pub steps: usize,
+    /// Samples per step.
+    pub batch: usize,
+    /// Initial learning rate.
+    pub lr: f64,
+    /// Seed of initialisation and batch order.
+    pub seed: u64,
+    /// Steps between checkpoints.
+    pub checkpoint_every: usize,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct State {
+    step: usize,
+    /// (step, cls, reg, traj, total) every 10 steps.
+    losses: Vec<(usize, f32, f32, f32, f32)>,
+    recipe: Recipe,
+}
+
+/// Learning rate at `step` of `steps`.
+pub fn lr_at(base: f64, step: usize, steps: usize) -> f64 {
+    let f = step as f64 / steps.max(1) as f64;
+    if f >= 0.95 {
+        base * 0.01
+    } else if f >= 0.75 {
+        base * 0.1
+    } else {
+        base
+    }
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(tmp, path)
+}
+
+/// Runs (or resumes) a recipe into `out`; `progress(step, losses)` after each step and
+/// `message` for phases. Writes `out/model.safetensors` at the end.
+pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let ckpt = out.join("checkpoint.safetensors");
+    let state_path = out.join("state.json");
+    let cfg = &recipe.config;
+    let device = Device::flex().autodiff();
+    device.seed(recipe.seed);
+    let ncfg = LiRaNetConfig::for_runtime(cfg);
+    let (mut net, mut state) = if ckpt.exists() && state_path.exists() {
+        let st: State = serde_json::from_str(&std::fs::read_to_string(&state_path).map_err(|e| e.to_string())?).map_err(|e| format!("state.json: {e}"))?;
+        if serde_json::to_value(&st.recipe).unwrap() != serde_json::to_value(recipe).unwrap() {
+            return Err(format!("{} holds a run of another recipe; use a new --out", out.display()));
+        }
+        let (net, _) = weights::load(&ckpt, cfg, &device).map_err(|e| e.to_string())?;
+        message(&format!("resuming at step {}", st.step));
+        (net, st)
+    } else {
+        (ncfg.init(&device), State { step: 0, losses: Vec::new(), recipe: recipe.clone() })
+    };
+    message(&format!("simulating {} training scenes", recipe.seeds.len()));
+    let mut data: Vec<CompactSample> = Vec::new();
+    for &seed in &recipe.seeds {
+        let scene = Scene::simulate(&SceneConfig::new(seed, recipe.seconds));
+        for s in samples(&scene, cfg, cfg.history_window_s(), recipe.every).map_err(|e| e.to_string())? {
+            data.push(CompactSample::new(&s));
+        }
+    }
+    let grid = det_grid(cfg);
+    // Train on frames with at least one target (empty frames still teach background through the
+    // focal loss of the other frames' cells).
+    let data: Vec<CompactSample> = data.into_iter().filter(|s| !frame_targets(&s.labels, &grid).objects.is_empty()).collect();
+    if data.is_empty() {
+        return Err("no training frame holds a vehicle".into());
+    }
+    message(&format!("{} training samples ({:.0} MB)", data.len(), data.iter().map(|s| s.bytes()).sum::<usize>() as f64 / 1e6));
+    let mut optim = optimizer();
+    let settings = TrainSettings { lr: recipe.lr, ..TrainSettings::default() };
+    while state.step < recipe.steps {
+        let mut rng = Rng::new(recipe.seed, 0x7EA1_0000 + state.step as u64);
+        let pick: Vec<&CompactSample> = (0..recipe.batch).map(|_| &data[rng.below(data.len())]).collect();
+        let targets: Vec<_> = pick.iter().map(|s| frame_targets(&s.labels, &grid)).collect();
+        let inputs = expand(&pick, &device);
+        let lr = lr_at(recipe.lr, state.step, recipe.steps);
+        let (n, parts) = step_on(net, &mut optim, cfg, inputs, &targets, &settings, lr, &device);
+        net = n;
+        if state.step % 10 == 0 {
+            state.losses.push((state.step, parts.cls, parts.reg, parts.traj, parts.total));
+        }
+        state.step += 1;
+        progress(state.step, &parts);
+        if state.step % recipe.checkpoint_every.max(1) == 0 || state.step == recipe.steps {
+            let tmp = out.join("checkpoint.tmp.safetensors");
+            weights::save(&net, &ncfg, cfg, &tmp).map_err(|e| e.to_string())?;
+            std::fs::rename(&tmp, &ckpt).map_err(|e| e.to_string())?;
+            write_atomic(&state_path, serde_json::to_string_pretty(&state).unwrap().as_bytes()).map_err(|e| e.to_string())?;
+        }
+    }
+    let model = out.join("model.safetensors");
+    weights::save(&net, &ncfg, cfg, &model).map_err(|e| e.to_string())?;
+    Ok(model)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn schedule_shape() {
+        assert_eq!(lr_at(1.0, 0, 100), 1.0);
+        assert_eq!(lr_at(1.0, 74, 100), 1.0);
+        assert!((lr_at(1.0, 75, 100) - 0.1).abs() < 1e-12);
+        assert!((lr_at(1.0, 95, 100) - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_interrupted_run_resumes_to_the_same_step_count() {
+        let mut cfg = RuntimeConfig::compact();
+        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
+        let recipe = Recipe { config: cfg, seeds: vec![4], seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2 };
+        let dir = std::env::temp_dir().join(format!("liranet-train-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        // "Interrupt" after 2 steps by running a 2-step copy of the recipe's state, then resume.
+        let mut short = recipe.clone();
+        short.steps = 2;
+        let mut seen = Vec::new();
+        let r = train(&short, &dir, &mut |s, _| seen.push(s), &mut |_| {});
+        assert!(r.is_ok(), "{r:?}");
+        // A different recipe in the same folder is refused.
+        assert!(train(&recipe, &dir, &mut |_, _| {}, &mut |_| {}).is_err());
+        // Make the saved state look like an interrupted run of the full recipe and resume it.
+        let st = std::fs::read_to_string(dir.join("state.json")).unwrap().replace("\"steps\": 2", "\"steps\": 4");
+        std::fs::write(dir.join("state.json"), st).unwrap();
+        let mut resumed = Vec::new();
+        let model = train(&recipe, &dir, &mut |s, _| resumed.push(s), &mut |_| {}).unwrap();
+        assert_eq!(seen, vec![1, 2]);
+        assert_eq!(resumed, vec![3, 4]);
+        assert!(liranet::model::weights::load(&model, &recipe.config, &Device::flex()).is_ok());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
