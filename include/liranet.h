@@ -98,6 +98,12 @@
 // Largest accepted point stride in bytes.
 #define LIRANET_MAX_STRIDE 4096
 
+// Channels of the dense detection output: logit, dx, dy, sin, cos, ln l, ln w.
+#define DET_CHANNELS 7
+
+// Weights file format version (metadata key `liranet.format_version`).
+#define WEIGHTS_FORMAT_VERSION 1
+
 // The result of every fallible call. 0 is success; each failure kind has its own code, and the
 // message of the most recent failure is available from `liranet_last_error()` (this thread) and
 // `liranet_context_last_error()` (that context).
@@ -157,6 +163,9 @@ typedef struct liranet_context liranet_context;
 // Opaque inputs handle from `liranet_compute_inputs`; release with `liranet_inputs_destroy`.
 // Immutable: may be read from several threads.
 typedef struct liranet_inputs liranet_inputs;
+
+// Opaque result of `liranet_run`; release with `liranet_result_destroy`. Immutable.
+typedef struct liranet_result liranet_result;
 
 // What went into a set of inputs.
 typedef struct liranet_inputs_info {
@@ -298,6 +307,55 @@ typedef struct liranet_map_raster {
   size_t data_bytes;
 } liranet_map_raster;
 
+// One detected vehicle, reference vehicle frame (the ego at `t_ref_us`).
+typedef struct liranet_object {
+  // Box centre x, m.
+  double x;
+  // Box centre y, m.
+  double y;
+  // Heading, rad, counter-clockwise from x.
+  double yaw;
+  // Length along the heading, m.
+  double length;
+  // Width, m.
+  double width;
+  // Detection score in (0, 1).
+  double score;
+  // Class: 0 = vehicle.
+  uint32_t class_id;
+  // Number of trajectory modes (most probable first).
+  uint32_t num_modes;
+} liranet_object;
+
+// One trajectory waypoint: a 2D Laplace, reference frame.
+typedef struct liranet_waypoint {
+  // Seconds after the reference time.
+  double t;
+  // Position, m.
+  double x;
+  // See `x`.
+  double y;
+  // Laplace scale along the reference x axis, m.
+  double sigma_x;
+  // Laplace scale along the reference y axis, m.
+  double sigma_y;
+} liranet_waypoint;
+
+// Per-stage wall times of a run, ms.
+typedef struct liranet_timings {
+  // Buffer snapshots and sweep selection.
+  double buffering_ms;
+  // Motion compensation and BEV features.
+  double features_ms;
+  // Network forward.
+  double network_ms;
+  // Decoding and NMS.
+  double decode_ms;
+} liranet_timings;
+
+// Scales applied to the radar edge features x, y, RCS, v_x, v_y, dx, dy before the MLP.
+#define RADAR_FEATURE_SCALE { (1.0 / 50.0), (1.0 / 50.0), (1.0 / 20.0), (1.0 / 10.0), (1.0 / 10.0), (1.0 / 5.0), (1.0 / 5.0), }
+
 
 
 
@@ -369,6 +427,29 @@ enum liranet_status liranet_push_pose(struct liranet_context *ctx, int64_t times
 
 // Sets (replaces) the HD-map raster. On failure the previous map stays in place.
 enum liranet_status liranet_set_map(struct liranet_context *ctx, const struct liranet_map_raster *map);
+
+// Runs buffers → features → network → decode for `t_ref_us` and returns the result in
+// `*out_result` (NULL on failure). A context created without weights answers
+// `LIRANET_STATUS_NO_MODEL`.
+enum liranet_status liranet_run(struct liranet_context *ctx, int64_t t_ref_us, struct liranet_result **out_result);
+
+// Releases a result. NULL is a no-op. Each result must be destroyed exactly once.
+void liranet_result_destroy(struct liranet_result *result);
+
+// Number of objects in a result (0 for NULL).
+size_t liranet_result_num_objects(const struct liranet_result *result);
+
+// Fills `*out` with object `index`.
+enum liranet_status liranet_result_get_object(const struct liranet_result *result, size_t index, struct liranet_object *out);
+
+// Writes mode `mode` of object `index`: its probability into `*out_probability` and up to
+// `capacity` waypoints into `out_waypoints`; the number of waypoints the mode has goes into
+// `*out_num_waypoints` (`LIRANET_STATUS_BUFFER_TOO_SMALL` when it exceeds `capacity`).
+enum liranet_status liranet_result_get_mode(const struct liranet_result *result, size_t index, size_t mode, double *out_probability, struct liranet_waypoint *out_waypoints, size_t capacity, size_t *out_num_waypoints);
+
+// Fills `*out` with the per-stage timings of the run, and `*out_t_ref_us` (may be NULL) with its
+// reference time.
+enum liranet_status liranet_result_get_timings(const struct liranet_result *result, struct liranet_timings *out, int64_t *out_t_ref_us);
 
 // A static, NUL-terminated description of a status code ("unknown status" for other values).
 // Never NULL; never free it.

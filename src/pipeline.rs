@@ -17,6 +17,10 @@ use crate::features::{Tensor, lidar, map, radar};
 use crate::geometry::{Pose, pose_from_col_major};
 use crate::motion::{self, RadarSweepPoints};
 use crate::sensors::{LidarSweep, MapDtype, MapLayout, MapRaster, PointLayout, RadarFrame};
+use crate::decode::{DecodeConfig, Detection, decode_boxes, decode_trajectories};
+use crate::model::network::{LiRaNet, LiRaNetConfig};
+use crate::model::roi::{GridExtent, Roi};
+use burn::prelude::Device;
 
 /// Per-stage wall times of one `inputs` call, milliseconds.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -66,6 +70,41 @@ pub struct BevInputs {
     pub info: InputsInfo,
 }
 
+/// A loaded model: network, its config, the device it runs on.
+#[derive(Debug)]
+pub struct Model {
+    /// The network.
+    pub net: LiRaNet,
+    /// Its config.
+    pub net_cfg: LiRaNetConfig,
+    /// Where it runs.
+    pub device: Device,
+}
+
+/// Per-stage wall times of one run, milliseconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunTimings {
+    /// Buffer snapshots and sweep selection.
+    pub buffering_ms: f64,
+    /// Motion compensation and BEV features.
+    pub features_ms: f64,
+    /// Network forward (dense part and trajectory header).
+    pub network_ms: f64,
+    /// Box decoding, NMS and trajectory decoding.
+    pub decode_ms: f64,
+}
+
+/// What a run returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutput {
+    /// The reference time, µs.
+    pub t_ref_us: i64,
+    /// Vehicles with their trajectories, reference frame.
+    pub detections: Vec<Detection>,
+    /// Stage timings.
+    pub timings: RunTimings,
+}
+
 /// Memory held by the buffers (for bounding tests and diagnostics).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BufferStats {
@@ -102,6 +141,8 @@ pub struct Pipeline {
     /// Occupancy buffers handed back by [`Pipeline::recycle`]: reusing a warm buffer avoids the
     /// page faults of a fresh allocation (8× faster voxelisation on the paper grid).
     occupancy_pool: Mutex<Vec<Vec<f32>>>,
+    model: RwLock<Option<Arc<Model>>>,
+    decode: RwLock<DecodeConfig>,
 }
 
 /// Most recycled occupancy buffers kept.
@@ -134,6 +175,8 @@ impl Pipeline {
             radar: Mutex::new(RadarBuffer::new(window, 4096)),
             map: RwLock::new(None),
             occupancy_pool: Mutex::new(Vec::new()),
+            model: RwLock::new(None),
+            decode: RwLock::new(DecodeConfig::default()),
             cfg,
         })
     }
@@ -210,6 +253,67 @@ impl Pipeline {
     pub fn buffer_stats(&self) -> BufferStats {
         let l = lock(&self.lidar);
         BufferStats { poses: read(&self.poses).len(), lidar_sweeps: l.len(), lidar_points: l.points_held(), radar_frames: lock(&self.radar).len() }
+    }
+
+    /// Loads model weights for this pipeline's config (see `model::weights`) onto the configured
+    /// device and makes them the model that [`Pipeline::run`] uses.
+    pub fn load_model(&self, path: &std::path::Path) -> Result<()> {
+        let device = match self.cfg.device {
+            crate::config::DeviceKind::Cpu | crate::config::DeviceKind::Auto => Device::flex(),
+            crate::config::DeviceKind::Gpu => {
+                return Err(Error::ConfigInvalid("device: \"gpu\" is not supported by this build's runtime yet (use \"cpu\" or \"auto\")".into()));
+            }
+        };
+        let (net, net_cfg) = crate::model::weights::load(path, &self.cfg, &device)?;
+        *write(&self.model) = Some(Arc::new(Model { net, net_cfg, device }));
+        Ok(())
+    }
+
+    /// Replaces the decoding settings (score threshold, top-k, NMS IoU, most detections).
+    pub fn set_decode_config(&self, d: DecodeConfig) {
+        *write(&self.decode) = d;
+    }
+
+    /// True when a model is loaded.
+    pub fn has_model(&self) -> bool {
+        read(&self.model).is_some()
+    }
+
+    /// Runs buffers → features → network → decode for `t_ref` (µs).
+    pub fn run(&self, t_ref: i64) -> Result<RunOutput> {
+        let Some(model) = read(&self.model).clone() else {
+            return Err(Error::NoModel("this context was created without weights; pass a weights file to liranet_context_create".into()));
+        };
+        let inputs = self.inputs(t_ref)?;
+        let t0 = Instant::now();
+        let cfg = &self.cfg;
+        let batch = crate::model::input::batch(&[&inputs], &model.device);
+        let (det, feats) = model.net.forward(batch.lidar, batch.radar, batch.map);
+        let [_, _, h, w] = det.dims();
+        let det = det.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("{e:?}")))?;
+        let res = 2.0 * cfg.lidar.resolution_m;
+        let dcfg = *read(&self.decode);
+        let boxes = decode_boxes(&det, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
+        let extent = GridExtent { x_min: cfg.lidar.x_min, x_max: cfg.lidar.x_min + w as f64 * res, y_min: cfg.lidar.y_min, y_max: cfg.lidar.y_min + h as f64 * res };
+        let rois: Vec<Roi> = boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect();
+        let traj = model.net.trajectories(feats, extent, &rois);
+        let wp = traj.waypoints.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("{e:?}")))?;
+        let logits = traj.mode_logits.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("{e:?}")))?;
+        let t1 = Instant::now();
+        let detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s);
+        let t2 = Instant::now();
+        let info = inputs.info.timings;
+        self.recycle(inputs);
+        Ok(RunOutput {
+            t_ref_us: t_ref,
+            detections,
+            timings: RunTimings {
+                buffering_ms: info.buffering_ms,
+                features_ms: info.motion_ms + info.features_ms,
+                network_ms: (t1 - t0).as_secs_f64() * 1e3,
+                decode_ms: (t2 - t1).as_secs_f64() * 1e3,
+            },
+        })
     }
 
     /// Hands a used set of inputs back so that its large buffers are reused by the next call.

@@ -197,3 +197,42 @@ fn extreme_timestamps_are_refused_not_overflowed() {
     push_lidar(&p, t, &[[1.0, 0.0, 0.0, 0.0]]).unwrap();
     assert!(p.inputs(t).is_ok());
 }
+
+#[test]
+fn run_without_a_model_says_so_and_with_one_returns_vehicles_with_trajectories() {
+    use liranet::model::network::LiRaNetConfig;
+    let mut cfg = Config::compact();
+    (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.8, 12.8, -12.8, 12.8);
+    let p = Pipeline::new(cfg.clone()).unwrap();
+    p.push_pose(0, pose_xy_yaw(0.0, 0.0, 0.0)).unwrap();
+    p.push_pose(100_000, pose_xy_yaw(1.0, 0.0, 0.0)).unwrap();
+    let pts: Vec<[f32; 4]> = (0..400).map(|i| [5.0 + (i % 20) as f32 * 0.2, -1.0 + (i / 20) as f32 * 0.1, 0.5, 0.5]).collect();
+    push_lidar(&p, 100_000, &pts).unwrap();
+    assert!(matches!(p.run(100_000), Err(liranet::Error::NoModel(_))));
+    // An untrained network scores every cell near its 0.01 prior; with the score threshold at 0 the
+    // top-200 cells all decode, NMS thins them and the trajectory header runs on the survivors.
+    let d = burn::prelude::Device::flex();
+    let ncfg = LiRaNetConfig::for_runtime(&cfg).with_lidar_stem([4, 4, 4]).with_blocks([4, 4, 4]).with_branch(2).with_features(4).with_roi_samples(4).with_modes(3);
+    let net = ncfg.init(&d);
+    let path = std::env::temp_dir().join(format!("liranet-run-{}.safetensors", std::process::id()));
+    liranet::model::weights::save(&net, &ncfg, &cfg, &path).unwrap();
+    p.load_model(&path).unwrap();
+    p.set_decode_config(liranet::decode::DecodeConfig { score_threshold: 0.0, ..Default::default() });
+    let out = p.run(100_000).unwrap();
+    assert!(!out.detections.is_empty());
+    assert_eq!(out.t_ref_us, 100_000);
+    for det in &out.detections {
+        assert!(det.score > 0.0 && det.score < 1.0);
+        assert!(det.bbox.length > 0.0 && det.bbox.width > 0.0);
+        assert_eq!(det.modes.len(), 3);
+        let total: f64 = det.modes.iter().map(|m| m.probability).sum();
+        assert!((total - 1.0).abs() < 1e-6);
+        assert!(det.modes.windows(2).all(|w| w[0].probability >= w[1].probability));
+        for m in &det.modes {
+            assert_eq!(m.waypoints.len(), 6);
+            assert!(m.waypoints.iter().enumerate().all(|(k, w)| (w.t - 0.5 * (k + 1) as f64).abs() < 1e-9 && w.sigma_x > 0.0 && w.sigma_y > 0.0));
+        }
+    }
+    assert!(out.timings.network_ms > 0.0);
+    std::fs::remove_file(&path).ok();
+}

@@ -82,19 +82,19 @@ pub extern "C" fn liranet_context_create(
                 .to_string()
         };
         let cfg = Config::from_json(&json)?;
-        if !weights_path.is_null() {
+        let weights = if weights_path.is_null() {
+            None
+        } else {
             // SAFETY: the caller promises a NUL-terminated string.
             let p = unsafe { CStr::from_ptr(weights_path) }
                 .to_str()
                 .map_err(|e| Error::Weights(format!("weights_path is not UTF-8: {e}")))?;
-            if let Err(e) = std::fs::metadata(p) {
-                return Err(Error::Weights(format!("cannot open weights file {p:?}: {e}")));
-            }
-            return Err(Error::Weights(format!(
-                "weights file {p:?}: this build has no network yet (model loading arrives with the network); pass NULL"
-            )));
-        }
+            Some(std::path::PathBuf::from(p))
+        };
         let pipeline = Pipeline::new(cfg)?;
+        if let Some(p) = weights {
+            pipeline.load_model(&p)?;
+        }
         let ctx = Arc::new(Context { pipeline, last_error: Mutex::new(String::new()) });
         let id = NEXT_HANDLE.fetch_add(16, Ordering::Relaxed);
         registry().insert(id, ctx);

@@ -13,6 +13,7 @@
 pub mod context;
 pub mod inputs;
 pub mod push;
+pub mod run;
 pub mod status;
 
 use std::cell::RefCell;

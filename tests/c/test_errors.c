@@ -504,6 +504,17 @@ static int test_timestamp_out_of_range(void) {
   })
 }
 
+static int test_run_without_model(void) {
+  WITH_FIXTURE({
+    liranet_result *r = (liranet_result *)0x1;
+    EXPECT(liranet_run(f.ctx, 500000, &r), LIRANET_STATUS_NO_MODEL, "without weights");
+    if (!rc_ && r != NULL) rc_ = 1;
+    if (!rc_ && liranet_result_num_objects(NULL) != 0) rc_ = 1;
+    liranet_result_destroy(NULL);
+    THEN_USABLE(600000);
+  })
+}
+
 static int test_status_strings(void) {
   for (int s = 0; s <= LIRANET_STATUS_INTERNAL; ++s) {
     CHECK(liranet_status_str((liranet_status)s) != NULL);
@@ -558,6 +569,7 @@ static const test_case TESTS[] = {
     {"destroyed_context", test_destroyed_context},
     {"unknown_tensor_id", test_unknown_tensor_id},
     {"timestamp_out_of_range", test_timestamp_out_of_range},
+    {"run_without_model", test_run_without_model},
     {"status_strings", test_status_strings},
 };
 
