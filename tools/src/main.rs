@@ -92,6 +92,21 @@ enum Cmd {
     },
     /// Print parameter counts and FLOPs of the presets' networks.
     Info,
+    /// Trained-model sanity on held-out seeds: AP@0.5/0.7 and FDE against constant velocity.
+    Sanity {
+        /// Weights file.
+        #[arg(long)]
+        model: PathBuf,
+        /// Runtime config: a preset name or a JSON file (must match the weights).
+        #[arg(long, default_value = "compact")]
+        config: String,
+        /// Held-out scene seeds: "A..B" or "a,b,c" (disjoint from the training seeds).
+        #[arg(long, default_value = "5000..5004")]
+        seeds: String,
+        /// Seconds per scene.
+        #[arg(long, default_value_t = 20.0)]
+        seconds: f64,
+    },
     /// Print a preset's config JSON, or validate a config file, or print tensor shapes.
     Config {
         /// Preset name (compact, nuscenes_paper).
@@ -231,6 +246,22 @@ fn main() {
                 Ok(p) => println!("wrote {}", p.display()),
                 Err(e) => fail(e),
             }
+        }
+        Cmd::Sanity { model, config, seeds, seconds } => {
+            let cfg = Config::preset(&config)
+                .map(Ok)
+                .unwrap_or_else(|| std::fs::read_to_string(&config).map_err(|e| format!("{config}: {e}")).and_then(|s| Config::from_json(&s).map_err(|e| e.to_string())))
+                .unwrap_or_else(|e| fail(e));
+            let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
+            let pb = bar(seeds.len() as u64, "evaluating");
+            let r = liranet_tools::eval::sanity::evaluate(&cfg, &model, &seeds, seconds, &mut |k| pb.set_position(k as u64)).unwrap_or_else(|e| fail(e));
+            pb.finish_and_clear();
+            println!("| frames | vehicles | AP@0.5 | AP@0.7 | TP pairs | FDE model (m) | FDE const. vel. (m) | moving pairs | FDE model, moving | FDE CV, moving |");
+            println!("|---|---|---|---|---|---|---|---|---|---|");
+            println!(
+                "| {} | {} | {:.3} | {:.3} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2} |",
+                r.frames, r.ground_truth, r.ap50, r.ap70, r.fde_pairs, r.fde_model, r.fde_cv, r.moving_pairs, r.fde_model_moving, r.fde_cv_moving
+            );
         }
         Cmd::Info => {
             use burn::module::Module;
