@@ -4,10 +4,11 @@
  *                                        curving road, a 20 Hz lidar seeing three vehicles and the
  *                                        ground, five radars at ~13 Hz (not synchronised), 100 Hz
  *                                        poses, an HD-map raster; input tensors summarised at 10 Hz.
- *   demo_c --scene DIR [config-json]     replays a scene written by `liranet simulate --out DIR`
+ *   demo_c --scene DIR [config] [weights] replays a scene written by `liranet simulate --out DIR`
  *                                        (docs/SIMULATOR.md; little-endian host assumed): the map,
  *                                        then every pose, lidar sweep and radar frame in stream
- *                                        order; inputs at 10 Hz once 0.5 s of history exist.
+ *                                        order; inputs at 10 Hz once 0.5 s of history exist; with
+ *                                        weights, liranet_run at 10 Hz: vehicles and trajectories.
  *
  * Build (no CMake needed):  gcc -std=c99 -Iinclude examples_c/demo.c -Ltarget/release -lliranet -lm
  * or with CMake:            find_package(liranet CONFIG REQUIRED) + liranet::liranet */
@@ -108,7 +109,7 @@ static unsigned char *slurp(const char *dir, const char *name, size_t *len) {
     }                                                                                \
   } while (0)
 
-static int replay_scene(const char *dir, const char *config) {
+static int replay_scene(const char *dir, const char *config, const char *weights) {
   size_t map_len = 0, stream_len = 0;
   unsigned char *map = slurp(dir, "map.bin", &map_len);
   unsigned char *stream = slurp(dir, "stream.bin", &stream_len);
@@ -118,7 +119,7 @@ static int replay_scene(const char *dir, const char *config) {
     return 1;
   }
   liranet_context *ctx = NULL;
-  CHECK(liranet_context_create(config, NULL, &ctx));
+  CHECK(liranet_context_create(config, weights, &ctx));
 
   liranet_map_raster raster;
   memset(&raster, 0, sizeof raster);
@@ -135,7 +136,8 @@ static int replay_scene(const char *dir, const char *config) {
 
   size_t off = 8, poses = 0, sweeps = 0, radars = 0, runs = 0;
   int64_t first_lidar = -1;
-  double feat_ms = 0.0;
+  double feat_ms = 0.0, run_ms = 0.0;
+  size_t vehicles = 0;
   uint64_t radar_pts = 0, assoc = 0;
   while (off + 152 <= stream_len) {
     unsigned char kind = stream[off];
@@ -183,6 +185,31 @@ static int replay_scene(const char *dir, const char *config) {
         }
         liranet_inputs_destroy(in);
         ++runs;
+        if (weights) {
+          liranet_result *res = NULL;
+          CHECK(liranet_run(ctx, t, &res));
+          size_t n_obj = liranet_result_num_objects(res);
+          vehicles += n_obj;
+          liranet_timings tm;
+          CHECK(liranet_result_get_timings(res, &tm, NULL));
+          run_ms += tm.buffering_ms + tm.features_ms + tm.network_ms + tm.decode_ms;
+          if (off + 152 > stream_len || runs % 50 == 0) {
+            printf("t=%.2fs: %zu vehicles (network %.1f ms, decode %.2f ms)\n", t * 1e-6, n_obj, tm.network_ms, tm.decode_ms);
+            for (size_t q = 0; q < n_obj && q < 5; ++q) {
+              liranet_object o;
+              CHECK(liranet_result_get_object(res, q, &o));
+              liranet_waypoint wp[32];
+              double prob = 0.0;
+              size_t nw = 0;
+              CHECK(liranet_result_get_mode(res, q, 0, &prob, wp, 32, &nw));
+              printf("  vehicle %zu at (%6.1f, %6.1f) yaw %5.2f %.1fx%.1f m score %.2f; mode 0 (p %.2f):", q, o.x, o.y, o.yaw,
+                     o.length, o.width, o.score, prob);
+              for (size_t k = 0; k < nw; ++k) printf(" %.1fs(%.1f,%.1f±%.1f)", wp[k].t, wp[k].x, wp[k].y, wp[k].sigma_x);
+              printf("\n");
+            }
+          }
+          liranet_result_destroy(res);
+        }
       }
     } else if (kind == 3) {
       liranet_radar_frame f;
@@ -204,6 +231,7 @@ static int replay_scene(const char *dir, const char *config) {
          "%.1f radar points and %.0f associated cells per set, %.2f ms per set\n",
          poses, sweeps, radars, runs, runs ? (double)radar_pts / runs : 0.0, runs ? (double)assoc / runs : 0.0,
          runs ? feat_ms / runs : 0.0);
+  if (weights && runs) printf("%.1f vehicles per run, %.1f ms per run (all stages)\n", (double)vehicles / runs, run_ms / runs);
   liranet_context_destroy(ctx);
   free(map);
   free(stream);
@@ -213,10 +241,10 @@ static int replay_scene(const char *dir, const char *config) {
 int main(int argc, char **argv) {
   if (argc > 1 && strcmp(argv[1], "--scene") == 0) {
     if (argc < 3) {
-      fprintf(stderr, "usage: %s --scene DIR [config-json]\n", argv[0]);
+      fprintf(stderr, "usage: %s --scene DIR [config-json|\"\"] [weights.safetensors]\n", argv[0]);
       return 2;
     }
-    return replay_scene(argv[2], argc > 3 ? argv[3] : NULL);
+    return replay_scene(argv[2], argc > 3 && argv[3][0] ? argv[3] : NULL, argc > 4 ? argv[4] : NULL);
   }
   const char *config = argc > 1 ? argv[1] : "{\"preset\":\"compact\"}";
   printf("liranet %s (header %s)\n", liranet_version(), LIRANET_VERSION_STRING);

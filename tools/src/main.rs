@@ -53,6 +53,9 @@ enum Cmd {
         /// Output PNG path; with several frames, `_<frame>` is inserted before the extension.
         #[arg(long)]
         out: PathBuf,
+        /// Weights: draw the model's detections and most probable trajectories in gold.
+        #[arg(long)]
+        model: Option<PathBuf>,
     },
     /// Train LiRaNet end to end on simulated scenes (resumes from OUT's checkpoint).
     Train {
@@ -174,7 +177,7 @@ fn main() {
                 print!("{}", stats::compute(&scene));
             }
         }
-        Cmd::Render { scene, frame, out } => {
+        Cmd::Render { scene, frame, out, model } => {
             let sc = Scene::read(&scene).unwrap_or_else(|e| fail(format!("{}: {e}", scene.display())));
             let frames = if frame.is_empty() { vec![sc.labels.len() / 2] } else { frame };
             for &f in &frames {
@@ -183,6 +186,9 @@ fn main() {
                 }
             }
             let p = Pipeline::new(Config::compact()).unwrap();
+            if let Some(m) = &model {
+                p.load_model(m).unwrap_or_else(|e| fail(e));
+            }
             sc.set_map(&p).unwrap_or_else(|e| fail(e));
             let mut k = 0usize;
             for e in &sc.events {
@@ -197,7 +203,20 @@ fn main() {
                                 [(extrinsic[0] * x + extrinsic[4] * y + extrinsic[8] * z + extrinsic[12]) as f32, (extrinsic[1] * x + extrinsic[5] * y + extrinsic[9] * z + extrinsic[13]) as f32]
                             })
                             .collect();
-                        let img = render::render(&inputs, &xy, &sc.labels[k], &[], View::default());
+                        let preds: Vec<render::Prediction> = if model.is_some() {
+                            p.run(*t)
+                                .unwrap_or_else(|er| fail(er))
+                                .detections
+                                .iter()
+                                .map(|d| render::Prediction {
+                                    bbox: [d.bbox.x, d.bbox.y, d.bbox.yaw, d.bbox.length, d.bbox.width],
+                                    waypoints: d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.x, w.y]).collect()).unwrap_or_default(),
+                                })
+                                .collect()
+                        } else {
+                            Vec::new()
+                        };
+                        let img = render::render(&inputs, &xy, &sc.labels[k], &preds, View::default());
                         let path = if frames.len() == 1 {
                             out.clone()
                         } else {
