@@ -35,7 +35,7 @@ tail -n 7 "$BUILD/examples/demo_c.out"
 
 echo "== a simulated scene replayed from disk through the C ABI"
 ./target/release/liranet simulate --seed 3 --seconds 4 --out "$BUILD/scene" --stats
-"$BUILD/examples/demo_c" --scene "$BUILD/scene"
+"$BUILD/examples/demo_c" --scene "$BUILD/scene" "" models/liranet-compact.safetensors | tail -n 3
 ./target/release/liranet render --scene "$BUILD/scene" --frame 60 --out "$BUILD/scene/frame60.png"
 
 echo "== pkg-config consumer"
