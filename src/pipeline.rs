@@ -159,6 +159,11 @@ fn check_time(t: i64, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// A tensor's elements as f32, on the host.
+fn to_vec<const D: usize>(t: burn::prelude::Tensor<D>) -> Result<Vec<f32>> {
+    t.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("tensor readback: {e:?}")))
+}
+
 /// Margin kept in the buffers beyond the history the features look at, seconds.
 const RETENTION_MARGIN_S: f64 = 0.5;
 
@@ -290,15 +295,15 @@ impl Pipeline {
         let batch = crate::model::input::batch(&[&inputs], &model.device);
         let (det, feats) = model.net.forward(batch.lidar, batch.radar, batch.map);
         let [_, _, h, w] = det.dims();
-        let det = det.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("{e:?}")))?;
+        let det = to_vec(det)?;
         let res = 2.0 * cfg.lidar.resolution_m;
         let dcfg = *read(&self.decode);
         let boxes = decode_boxes(&det, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
         let extent = GridExtent { x_min: cfg.lidar.x_min, x_max: cfg.lidar.x_min + w as f64 * res, y_min: cfg.lidar.y_min, y_max: cfg.lidar.y_min + h as f64 * res };
         let rois: Vec<Roi> = boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect();
         let traj = model.net.trajectories(feats, extent, &rois);
-        let wp = traj.waypoints.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("{e:?}")))?;
-        let logits = traj.mode_logits.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("{e:?}")))?;
+        let wp = to_vec(traj.waypoints)?;
+        let logits = to_vec(traj.mode_logits)?;
         let t1 = Instant::now();
         let detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s);
         let t2 = Instant::now();

@@ -136,6 +136,16 @@ fn bar(total: u64, what: &str) -> ProgressBar {
     pb
 }
 
+/// A preset name, or a JSON config file.
+fn load_config(name_or_path: &str) -> Config {
+    Config::preset(name_or_path)
+        .map(Ok)
+        .unwrap_or_else(|| {
+            std::fs::read_to_string(name_or_path).map_err(|e| format!("{name_or_path}: {e}")).and_then(|s| Config::from_json(&s).map_err(|e| e.to_string()))
+        })
+        .unwrap_or_else(|e| fail(e))
+}
+
 fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
     if let Some((a, b)) = s.split_once("..") {
         let (a, b): (u64, u64) = (a.trim().parse().map_err(|e| format!("--seeds {s:?}: {e}"))?, b.trim().parse().map_err(|e| format!("--seeds {s:?}: {e}"))?);
@@ -185,7 +195,9 @@ fn main() {
                     fail(format!("frame {f} out of range (the scene has {} lidar frames)", sc.labels.len()));
                 }
             }
-            let p = Pipeline::new(Config::compact()).unwrap();
+            let cfg = Config::compact();
+            let view = View::for_config(&cfg);
+            let p = Pipeline::new(cfg).unwrap();
             if let Some(m) = &model {
                 p.load_model(m).unwrap_or_else(|e| fail(e));
             }
@@ -216,7 +228,7 @@ fn main() {
                         } else {
                             Vec::new()
                         };
-                        let img = render::render(&inputs, &xy, &sc.labels[k], &preds, View::default());
+                        let img = render::render(&inputs, &xy, &sc.labels[k], &preds, view);
                         let path = if frames.len() == 1 {
                             out.clone()
                         } else {
@@ -231,10 +243,7 @@ fn main() {
             }
         }
         Cmd::Train { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, out } => {
-            let mut cfg = Config::preset(&config)
-                .map(Ok)
-                .unwrap_or_else(|| std::fs::read_to_string(&config).map_err(|e| format!("{config}: {e}")).and_then(|s| Config::from_json(&s).map_err(|e| e.to_string())))
-                .unwrap_or_else(|e| fail(e));
+            let mut cfg = load_config(&config);
             if radar_off {
                 cfg.radar.enabled = false;
             }
@@ -267,10 +276,7 @@ fn main() {
             }
         }
         Cmd::Sanity { model, config, seeds, seconds } => {
-            let cfg = Config::preset(&config)
-                .map(Ok)
-                .unwrap_or_else(|| std::fs::read_to_string(&config).map_err(|e| format!("{config}: {e}")).and_then(|s| Config::from_json(&s).map_err(|e| e.to_string())))
-                .unwrap_or_else(|e| fail(e));
+            let cfg = load_config(&config);
             let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
             let pb = bar(seeds.len() as u64, "evaluating");
             let r = liranet_tools::eval::sanity::evaluate(&cfg, &model, &seeds, seconds, &mut |k| pb.set_position(k as u64)).unwrap_or_else(|e| fail(e));

@@ -24,18 +24,24 @@ pub struct View {
     pub half_extent: f64,
     /// Pixels per metre.
     pub px_per_m: f64,
+    /// Extent of the BEV grid the inputs' map tensor covers: x_min, y_min and cell size, m.
+    pub grid: [f64; 3],
 }
 
 impl Default for View {
+    /// The compact preset's grid: [−40, 40)² at 0.4 m.
     fn default() -> Self {
-        View { half_extent: 40.0, px_per_m: 10.0 }
+        View { half_extent: 40.0, px_per_m: 10.0, grid: [-40.0, -40.0, 0.4] }
     }
 }
 
-fn world_to_ego(pose: &[f64; 16], p: [f64; 2]) -> [f64; 2] {
-    let (dx, dy) = (p[0] - pose[12], p[1] - pose[13]);
-    // R^T (p − t): the rotation's columns are at 0..3 and 4..7.
-    [pose[0] * dx + pose[1] * dy, pose[4] * dx + pose[5] * dy]
+impl View {
+    /// A view of `cfg`'s whole lidar grid.
+    pub fn for_config(cfg: &liranet::Config) -> Self {
+        let l = &cfg.lidar;
+        let half = (l.x_max - l.x_min).max(l.y_max - l.y_min) / 2.0;
+        View { half_extent: half, px_per_m: 10.0, grid: [l.x_min, l.y_min, l.resolution_m] }
+    }
 }
 
 /// Draws one frame: the lidar points of the reference sweep (ego frame, x, y), the radar points
@@ -50,7 +56,7 @@ pub fn render(inputs: &BevInputs, lidar_xy: &[[f32; 2]], labels: &FrameLabels, p
     let to_px = |x: f32, y: f32| -> (f32, f32) { ((e - y) * k, (e - x) * k) };
     // Map: drivable area as a dim grey (channel 0 of the resampled map, lidar grid).
     let (mh, mw) = (inputs.map.shape[1], inputs.map.shape[2]);
-    let res = 80.0 / mw as f32; // grid extent ±40 m for the compact preset
+    let (gx, gy, res) = (view.grid[0] as f32, view.grid[1] as f32, view.grid[2] as f32);
     let mut paint = Paint::default();
     paint.anti_alias = false;
     for r in 0..mh {
@@ -58,7 +64,7 @@ pub fn render(inputs: &BevInputs, lidar_xy: &[[f32; 2]], labels: &FrameLabels, p
             let v = inputs.map.data[r * mw + c];
             let line = inputs.map.data[2 * mh * mw + r * mw + c];
             if v > 0.5 || line > 0.5 {
-                let (x, y) = (-40.0 + (c as f32 + 0.5) * res, -40.0 + (r as f32 + 0.5) * res);
+                let (x, y) = (gx + (c as f32 + 0.5) * res, gy + (r as f32 + 0.5) * res);
                 let (px, py) = to_px(x, y);
                 let g = if line > 0.5 { 80 } else { 42 };
                 paint.set_color_rgba8(g, g, g + 6, 255);
@@ -101,9 +107,9 @@ pub fn render(inputs: &BevInputs, lidar_xy: &[[f32; 2]], labels: &FrameLabels, p
             pm.stroke_path(&path, &p, &stroke, Transform::identity(), None);
         }
     };
-    let ego_yaw = labels.ego_pose[1].atan2(labels.ego_pose[0]);
+    let ego_yaw = labels.ego_yaw();
     for o in &labels.objects {
-        let c = world_to_ego(&labels.ego_pose, [o.x, o.y]);
+        let c = labels.world_to_ego([o.x, o.y]);
         draw_box(&mut pm, c[0], c[1], o.yaw - ego_yaw, o.length, o.width, (255, 255, 255));
     }
     // Radar: orange dots with velocity arrows (0.5 s of motion).

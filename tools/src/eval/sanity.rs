@@ -9,7 +9,6 @@ use liranet::pipeline::Pipeline;
 
 use super::metrics::{average_precision, match_frame};
 use crate::sim::scene::{Scene, SceneConfig};
-use crate::train::targets::world_to_ego;
 
 /// Sanity metrics.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,14 +67,14 @@ pub fn evaluate(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f
             // Ground truth in the reference frame, inside the grid, ≥ 1 lidar point.
             let mut gts = Vec::new();
             let mut gt_future = Vec::new();
-            let ego_yaw = l.ego_pose[1].atan2(l.ego_pose[0]);
+            let ego_yaw = l.ego_yaw();
             for o in &l.objects {
-                let c = world_to_ego(&l.ego_pose, [o.x, o.y]);
+                let c = l.world_to_ego([o.x, o.y]);
                 if o.lidar_points == 0 || c[0] < cfg.lidar.x_min || c[0] >= cfg.lidar.x_max || c[1] < cfg.lidar.y_min || c[1] >= cfg.lidar.y_max {
                     continue;
                 }
                 gts.push(BevBox { x: c[0], y: c[1], yaw: o.yaw - ego_yaw, length: o.length, width: o.width });
-                gt_future.push((o.future.get(steps - 1).copied().flatten().map(|f| world_to_ego(&l.ego_pose, f)), o.moving));
+                gt_future.push((o.future.get(steps - 1).copied().flatten().map(|f| l.world_to_ego(f)), o.moving));
             }
             ngt += gts.len();
             let dets: Vec<(BevBox, f64)> = out.detections.iter().map(|d| (d.bbox, d.score)).collect();
@@ -86,9 +85,7 @@ pub fn evaluate(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f
                 scored70.push((d.1, m70[k].is_some()));
             }
             // World positions of this run's detections, for the next run's velocity estimates.
-            let (c, s) = (l.ego_pose[0], l.ego_pose[1]);
-            let to_world = |p: [f64; 2]| [l.ego_pose[12] + c * p[0] - s * p[1], l.ego_pose[13] + s * p[0] + c * p[1]];
-            let world: Vec<[f64; 2]> = dets.iter().map(|(b, _)| to_world([b.x, b.y])).collect();
+            let world: Vec<[f64; 2]> = dets.iter().map(|(b, _)| l.ego_to_world([b.x, b.y])).collect();
             // Associate with the previous run (nearest within 3 m) and extend the tracks.
             let mut tracks: Vec<Vec<(i64, [f64; 2])>> = Vec::with_capacity(world.len());
             for w in &world {
@@ -117,7 +114,7 @@ pub fn evaluate(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f
                 let (t1, p1) = h[h.len() - 1];
                 let dt = (t1 - t0) as f64 * 1e-6;
                 let v = [(p1[0] - p0[0]) / dt, (p1[1] - p0[1]) / dt];
-                let cv = world_to_ego(&l.ego_pose, [p1[0] + v[0] * horizon, p1[1] + v[1] * horizon]);
+                let cv = l.world_to_ego([p1[0] + v[0] * horizon, p1[1] + v[1] * horizon]);
                 let last = mode.waypoints[steps - 1];
                 let em = (last.x - truth[0]).hypot(last.y - truth[1]);
                 let ec = (cv[0] - truth[0]).hypot(cv[1] - truth[1]);

@@ -165,6 +165,26 @@ pub struct FrameLabels {
     pub objects: Vec<Label>,
 }
 
+impl FrameLabels {
+    /// Heading of the ego at this frame, rad.
+    pub fn ego_yaw(&self) -> f64 {
+        self.ego_pose[1].atan2(self.ego_pose[0])
+    }
+
+    /// A world point in the ego (reference vehicle) frame of this frame.
+    pub fn world_to_ego(&self, p: [f64; 2]) -> [f64; 2] {
+        let m = &self.ego_pose;
+        let (dx, dy) = (p[0] - m[12], p[1] - m[13]);
+        [m[0] * dx + m[1] * dy, m[4] * dx + m[5] * dy]
+    }
+
+    /// An ego-frame point in the world.
+    pub fn ego_to_world(&self, p: [f64; 2]) -> [f64; 2] {
+        let m = &self.ego_pose;
+        [m[12] + m[0] * p[0] + m[4] * p[1], m[13] + m[1] * p[0] + m[5] * p[1]]
+    }
+}
+
 /// The map raster of a scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapData {

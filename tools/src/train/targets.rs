@@ -48,22 +48,16 @@ pub struct FrameTargets {
     pub objects: Vec<ObjectTarget>,
 }
 
-/// World → reference vehicle frame with the column-major vehicle → world pose.
-pub fn world_to_ego(pose: &[f64; 16], p: [f64; 2]) -> [f64; 2] {
-    let (dx, dy) = (p[0] - pose[12], p[1] - pose[13]);
-    [pose[0] * dx + pose[1] * dy, pose[4] * dx + pose[5] * dy]
-}
-
 /// Builds the targets of a frame on `grid`.
 pub fn frame_targets(labels: &FrameLabels, grid: &DetGrid) -> FrameTargets {
-    let ego_yaw = labels.ego_pose[1].atan2(labels.ego_pose[0]);
+    let ego_yaw = labels.ego_yaw();
     let mut cls = vec![0f32; grid.height * grid.width];
     let mut best: std::collections::HashMap<usize, (f64, ObjectTarget)> = std::collections::HashMap::new();
     for (li, o) in labels.objects.iter().enumerate() {
         if o.lidar_points == 0 {
             continue;
         }
-        let c = world_to_ego(&labels.ego_pose, [o.x, o.y]);
+        let c = labels.world_to_ego([o.x, o.y]);
         let (fc, fr) = ((c[0] - grid.x_min) / grid.res, (c[1] - grid.y_min) / grid.res);
         if fc < 0.0 || fr < 0.0 || fc >= grid.width as f64 || fr >= grid.height as f64 {
             continue;

@@ -7,7 +7,7 @@ use burn::prelude::*;
 
 use liranet::Config as RuntimeConfig;
 use liranet::model::input::{ModelInputs, batch};
-use liranet::model::network::{LiRaNet, LiRaNetConfig};
+use liranet::model::network::LiRaNet;
 use liranet::model::roi::{GridExtent, Roi};
 
 use super::losses::{focal_loss, laplace_kl, smooth_l1};
@@ -44,11 +44,6 @@ pub struct LossParts {
     pub traj: f32,
     /// Weighted total.
     pub total: f32,
-}
-
-/// The network config that matches a runtime config (see [`LiRaNetConfig::for_runtime`]).
-pub fn network_config(cfg: &RuntimeConfig) -> LiRaNetConfig {
-    LiRaNetConfig::for_runtime(cfg)
 }
 
 /// The detection grid (backbone resolution, stride 2 of the lidar grid).
@@ -151,6 +146,7 @@ pub fn step(net: LiRaNet, optim: &mut NetOptimizer, cfg: &RuntimeConfig, samples
 mod tests {
     use super::*;
     use crate::sim::dataset::samples;
+    use liranet::model::network::LiRaNetConfig;
     use crate::sim::scene::{Scene, SceneConfig};
 
     /// A tiny runtime config: 24 m square at 0.4 m, 2 lidar sweeps × 3 z bins, 2 radar sweeps.
@@ -174,7 +170,7 @@ mod tests {
         let batch: Vec<&Sample> = with_objects.into_iter().take(2).collect();
         let device = Device::flex().autodiff();
         device.seed(1);
-        let mut ncfg = network_config(&cfg);
+        let mut ncfg = LiRaNetConfig::for_runtime(&cfg);
         ncfg.lidar_stem = [8, 8, 8];
         ncfg.blocks = [8, 8, 8];
         ncfg.branch = 4;
