@@ -5,7 +5,23 @@ use burn::prelude::*;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
+use liranet::model::input::{RadarBatch, RadarSlots};
 use liranet::model::network::LiRaNetConfig;
+
+/// 5 sweeps × 800 associated cells at pseudo-random places on the 100 × 100 radar grid (the
+/// simulator's scenes associate 1–6 k of the 50 000 (sweep, cell) slots).
+fn radar_slots(d: &Device) -> RadarBatch {
+    let mut slots = RadarSlots::new(1, 5, 100, 100);
+    let mut state = 7u64;
+    for s in 0..5 {
+        for _ in 0..800 {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let cell = (state >> 33) as usize % 10_000;
+            slots.push(0, s, cell, &[10.0, -5.0, 3.0, 2.0, 1.0, 0.3, -0.2]);
+        }
+    }
+    slots.into_batch(d)
+}
 
 fn bench(c: &mut Criterion) {
     let d = Device::flex();
@@ -17,12 +33,21 @@ fn bench(c: &mut Criterion) {
         let map = Tensor::<4>::zeros([1, 3, 200, 200], &d);
         g.bench_function(if radar > 0 { "radar_on" } else { "radar_off" }, |b| {
             b.iter(|| {
-                let rf = (radar > 0).then(|| (Tensor::<6>::zeros([1, 5, 100, 100, 1, 7], &d), Tensor::<5>::ones([1, 5, 100, 100, 1], &d)));
-                let (det, _) = net.forward(lidar.clone(), rf, map.clone());
+                let rf = (radar > 0).then(|| radar_slots(&d));
+                let (det, _) = net.forward(lidar.clone(), rf.as_ref(), map.clone());
                 black_box(det.into_data())
             })
         });
     }
+    // The radar module alone (spatial MLPs on the slots, temporal MLP on the active cells,
+    // scatter into the grid), on the same slots.
+    let module = liranet::model::radar::RadarFeaturesConfig::new(5).with_hidden(8).with_spatial_dim(8).with_output_dim(4).init(&d);
+    g.bench_function("radar_module_only", |b| {
+        b.iter(|| {
+            let rf = radar_slots(&d);
+            black_box(module.forward(&rf).into_data())
+        })
+    });
     g.finish();
 }
 

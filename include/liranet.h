@@ -153,6 +153,8 @@ typedef enum liranet_status {
   LIRANET_STATUS_BUFFER_TOO_SMALL = 19,
   // An internal failure (a caught panic); the context stays usable.
   LIRANET_STATUS_INTERNAL = 20,
+  // The config's device (`"gpu"`) cannot be brought up: no wgpu adapter or a driver failure.
+  LIRANET_STATUS_DEVICE_UNAVAILABLE = 21,
 } liranet_status;
 
 // Opaque context handle. Create with `liranet_context_create`, release with

@@ -16,3 +16,12 @@ print("| benchmark | median | 95% CI of the median |")
 print("|---|---|---|")
 for r in rows:
     print(f"| `{r[0]}` | {r[1]} | {r[2]} |")
+pct = sorted(root.glob("**/percentiles.json"))
+if pct:
+    print()
+    print("| benchmark | runs | p50 | p99 |")
+    print("|---|---|---|---|")
+    for p in pct:
+        d = json.loads(p.read_text())
+        name = p.parent.relative_to(root).as_posix()
+        print(f"| `{name}` | {d['runs']} | {d['p50_ms']:.2f} ms | {d['p99_ms']:.2f} ms |")

@@ -18,9 +18,11 @@ pub enum DeviceKind {
     /// burn's `flex` CPU backend.
     #[default]
     Cpu,
-    /// burn's `wgpu` backend (Vulkan); fails at context creation when no adapter exists.
+    /// burn's `wgpu` backend on wgpu's default adapter (hardware first, else a software one such
+    /// as lavapipe); loading weights fails with `DeviceUnavailable` when there is no adapter.
     Gpu,
-    /// `wgpu` when an adapter exists, else `flex`.
+    /// `wgpu` on a discrete or integrated GPU when one exists, else `flex` (software adapters
+    /// are skipped).
     Auto,
 }
 

@@ -67,6 +67,9 @@ pub enum Error {
     /// A caller-provided buffer is too small.
     #[error("buffer too small: {0}")]
     BufferTooSmall(String),
+    /// The configured compute device cannot be brought up (no wgpu adapter, driver failure).
+    #[error("device unavailable: {0}")]
+    DeviceUnavailable(String),
     /// An internal failure (a caught panic, a poisoned lock).
     #[error("internal error: {0}")]
     Internal(String),

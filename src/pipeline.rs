@@ -263,12 +263,7 @@ impl Pipeline {
     /// Loads model weights for this pipeline's config (see `model::weights`) onto the configured
     /// device and makes them the model that [`Pipeline::run`] uses.
     pub fn load_model(&self, path: &std::path::Path) -> Result<()> {
-        let device = match self.cfg.device {
-            crate::config::DeviceKind::Cpu | crate::config::DeviceKind::Auto => Device::flex(),
-            crate::config::DeviceKind::Gpu => {
-                return Err(Error::ConfigInvalid("device: \"gpu\" is not supported by this build's runtime yet (use \"cpu\" or \"auto\")".into()));
-            }
-        };
+        let device = crate::model::device::device_for(self.cfg.device)?;
         let (net, net_cfg) = crate::model::weights::load(path, &self.cfg, &device)?;
         *write(&self.model) = Some(Arc::new(Model { net, net_cfg, device }));
         Ok(())
@@ -293,7 +288,7 @@ impl Pipeline {
         let t0 = Instant::now();
         let cfg = &self.cfg;
         let batch = crate::model::input::batch(&[&inputs], &model.device);
-        let (det, feats) = model.net.forward(batch.lidar, batch.radar, batch.map);
+        let (det, feats) = model.net.forward(batch.lidar, batch.radar.as_ref(), batch.map);
         let [_, _, h, w] = det.dims();
         let det = to_vec(det)?;
         let res = 2.0 * cfg.lidar.resolution_m;

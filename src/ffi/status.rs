@@ -56,6 +56,8 @@ pub enum liranet_status {
     LIRANET_STATUS_BUFFER_TOO_SMALL = 19,
     /// An internal failure (a caught panic); the context stays usable.
     LIRANET_STATUS_INTERNAL = 20,
+    /// The config's device (`"gpu"`) cannot be brought up: no wgpu adapter or a driver failure.
+    LIRANET_STATUS_DEVICE_UNAVAILABLE = 21,
 }
 
 /// Maps a runtime error to its status code.
@@ -82,6 +84,7 @@ pub fn from_error(e: &Error) -> liranet_status {
         Error::InvalidContext(_) => LIRANET_STATUS_INVALID_CONTEXT,
         Error::BufferTooSmall(_) => LIRANET_STATUS_BUFFER_TOO_SMALL,
         Error::Internal(_) => LIRANET_STATUS_INTERNAL,
+        Error::DeviceUnavailable(_) => LIRANET_STATUS_DEVICE_UNAVAILABLE,
     }
 }
 
@@ -111,6 +114,7 @@ pub extern "C" fn liranet_status_str(status: i32) -> *const c_char {
         18 => b"no model loaded\0",
         19 => b"buffer too small\0",
         20 => b"internal error\0",
+        21 => b"device unavailable\0",
         _ => b"unknown status\0",
     };
     s.as_ptr() as *const c_char

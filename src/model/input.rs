@@ -1,5 +1,11 @@
 //! BEV input tensors → burn tensors for the network, batched, with the radar edge features
 //! normalised to unit-ish ranges.
+//!
+//! Radar goes to the network sparse: only the associated (sweep, cell, neighbour) slots are
+//! sent, as per-sweep `[S_m, 7]` feature rows with the index of their cell among the batch's
+//! *active* cells (cells with an association in any sweep), and the active cells' positions in
+//! the `B · Hr · Wr` grid. The spatial MLP then runs on S_m rows instead of `Hr · Wr · K`, the
+//! temporal MLP on the active cells only (see [`super::radar::RadarFeatures::forward`]).
 
 use burn::prelude::*;
 
@@ -9,13 +15,94 @@ use crate::pipeline::BevInputs;
 /// Scales applied to the radar edge features x, y, RCS, v_x, v_y, dx, dy before the MLP.
 pub const RADAR_FEATURE_SCALE: [f32; RADAR_FEATURE_DIM] = [1.0 / 50.0, 1.0 / 50.0, 1.0 / 20.0, 1.0 / 10.0, 1.0 / 10.0, 1.0 / 5.0, 1.0 / 5.0];
 
+/// One sweep's associated slots.
+#[derive(Debug, Clone)]
+pub struct SweepSlots {
+    /// `[S_m, 7]` scaled edge features.
+    pub features: Tensor<2>,
+    /// `[S_m]` row of each slot's cell among the active cells.
+    pub cell: Tensor<1, Int>,
+}
+
+/// A batch of sparse radar inputs.
+#[derive(Debug, Clone)]
+pub struct RadarBatch {
+    /// Batch size B.
+    pub batch: usize,
+    /// Radar grid rows Hr.
+    pub height: usize,
+    /// Radar grid columns Wr.
+    pub width: usize,
+    /// Number of active cells U.
+    pub active: usize,
+    /// `[U]` flat position `b · Hr · Wr + row · Wr + col` of each active cell (`None` when U = 0).
+    pub cells: Option<Tensor<1, Int>>,
+    /// Per sweep (M entries): its slots, `None` when the sweep has none.
+    pub sweeps: Vec<Option<SweepSlots>>,
+}
+
+/// Host-side builder of a [`RadarBatch`].
+#[derive(Debug, Clone)]
+pub struct RadarSlots {
+    batch: usize,
+    height: usize,
+    width: usize,
+    active_of: Vec<i32>,
+    cells: Vec<i64>,
+    feats: Vec<Vec<f32>>,
+    cell: Vec<Vec<i64>>,
+}
+
+impl RadarSlots {
+    /// An empty batch of `batch` frames, `sweeps` sweeps, radar grid `height × width`.
+    pub fn new(batch: usize, sweeps: usize, height: usize, width: usize) -> Self {
+        RadarSlots { batch, height, width, active_of: vec![-1; batch * height * width], cells: Vec::new(), feats: vec![Vec::new(); sweeps], cell: vec![Vec::new(); sweeps] }
+    }
+
+    /// Adds the slot of frame `b`, sweep `sweep`, cell `cell = row · Wr + col` with its unscaled
+    /// edge features.
+    pub fn push(&mut self, b: usize, sweep: usize, cell: usize, features: &[f32]) {
+        let flat = b * self.height * self.width + cell;
+        if self.active_of[flat] < 0 {
+            self.active_of[flat] = self.cells.len() as i32;
+            self.cells.push(flat as i64);
+        }
+        self.cell[sweep].push(self.active_of[flat] as i64);
+        self.feats[sweep].extend(features.iter().zip(RADAR_FEATURE_SCALE).map(|(v, s)| v * s));
+    }
+
+    /// Slots added so far.
+    pub fn slots(&self) -> usize {
+        self.cell.iter().map(Vec::len).sum()
+    }
+
+    /// Uploads to `device`.
+    pub fn into_batch(self, device: &Device) -> RadarBatch {
+        let active = self.cells.len();
+        let cells = (active > 0).then(|| Tensor::<1, Int>::from_data(TensorData::new(self.cells, [active]), device));
+        let sweeps = self
+            .feats
+            .into_iter()
+            .zip(self.cell)
+            .map(|(f, c)| {
+                let s = c.len();
+                (s > 0).then(|| SweepSlots {
+                    features: Tensor::<2>::from_data(TensorData::new(f, [s, RADAR_FEATURE_DIM]), device),
+                    cell: Tensor::<1, Int>::from_data(TensorData::new(c, [s]), device),
+                })
+            })
+            .collect();
+        RadarBatch { batch: self.batch, height: self.height, width: self.width, active, cells, sweeps }
+    }
+}
+
 /// A batch of network inputs.
 #[derive(Debug, Clone)]
 pub struct ModelInputs {
     /// `[B, L·Z, H, W]`.
     pub lidar: Tensor<4>,
-    /// `[B, M, Hr, Wr, K, 7]` edge features and `[B, M, Hr, Wr, K]` mask; `None` when radar is off.
-    pub radar: Option<(Tensor<6>, Tensor<5>)>,
+    /// Sparse radar slots; `None` when radar is off.
+    pub radar: Option<RadarBatch>,
     /// `[B, C, H, W]`.
     pub map: Tensor<4>,
 }
@@ -30,19 +117,18 @@ pub fn batch(inputs: &[&BevInputs], device: &Device) -> ModelInputs {
     let lidar = Tensor::<4>::from_data(TensorData::new(lidar, [b, l[0], l[1], l[2]]), device);
     let map = Tensor::<4>::from_data(TensorData::new(map, [b, m[0], m[1], m[2]]), device);
     let idx = &inputs[0].radar.index.shape; // [M, Hr, Wr, K]
-    let radar = (idx[0] > 0).then(|| {
-        let mut feats = Vec::with_capacity(b * inputs[0].radar.features.len());
-        let mut mask = Vec::with_capacity(b * inputs[0].radar.index.len());
-        for i in inputs {
-            for (k, v) in i.radar.features.data.iter().enumerate() {
-                feats.push(v * RADAR_FEATURE_SCALE[k % RADAR_FEATURE_DIM]);
+    let radar = (idx.len() == 4 && idx[0] > 0).then(|| {
+        let [ms, hr, wr, k] = [idx[0], idx[1], idx[2], idx[3]];
+        let mut slots = RadarSlots::new(b, ms, hr, wr);
+        for (bi, i) in inputs.iter().enumerate() {
+            for (slot, &j) in i.radar.index.data.iter().enumerate() {
+                if j >= 0 {
+                    let (sweep, cell) = (slot / (hr * wr * k), (slot / k) % (hr * wr));
+                    slots.push(bi, sweep, cell, &i.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
+                }
             }
-            mask.extend(i.radar.index.data.iter().map(|&j| if j >= 0 { 1.0f32 } else { 0.0 }));
         }
-        (
-            Tensor::<6>::from_data(TensorData::new(feats, [b, idx[0], idx[1], idx[2], idx[3], RADAR_FEATURE_DIM]), device),
-            Tensor::<5>::from_data(TensorData::new(mask, [b, idx[0], idx[1], idx[2], idx[3]]), device),
-        )
+        slots.into_batch(device)
     });
     ModelInputs { lidar, radar, map }
 }

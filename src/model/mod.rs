@@ -1,7 +1,9 @@
-//! Model stage (paper §3.2–3.4), burn modules. So far: the radar spatio-temporal feature module
-//! (eq. 1 and the temporal MLP) and the rotated actor-centred ROI crop; the lidar and map stems,
-//! backbone, and heads arrive with issue 4.
+//! Model stage (paper §3.2–3.4), burn modules: the radar spatio-temporal feature module (eq. 1
+//! and the temporal MLP, evaluated on the associated slots only), the network (stems, inception
+//! backbone, FPN, detection and trajectory headers), the rotated actor-centred ROI crop, the
+//! batched network inputs, weights files, and the compute device.
 
+pub mod device;
 pub mod input;
 pub mod network;
 pub mod radar;

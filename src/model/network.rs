@@ -9,16 +9,31 @@
 //! differ (nearest: it has a backward on every backend).
 
 use burn::nn::conv::{Conv2d, Conv2dConfig};
+use burn::module::Param;
 use burn::nn::{Linear, LinearConfig, PaddingConfig2d, Relu};
 use burn::prelude::*;
 use burn::tensor::module::interpolate;
 use burn::tensor::ops::{InterpolateMode, InterpolateOptions};
 
+use super::input::RadarBatch;
 use super::radar::{RadarFeatures, RadarFeaturesConfig};
 use super::roi::{GridExtent, Roi, rotated_roi_crop};
 
 /// Channels of the dense detection output: logit, dx, dy, sin, cos, ln l, ln w.
 pub const DET_CHANNELS: usize = 7;
+
+/// The trajectory header's formulation (paper §3.4 and its multi-hypothesis table).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrajectoryFormulation {
+    /// One trajectory per actor.
+    Single,
+    /// MTP (Cui et al.): `modes` anchor-free trajectories with mode probabilities.
+    Mtp,
+    /// MultiPath (Chai et al.): `modes` fixed anchor trajectories (k-means over training
+    /// futures, stored in the weights) plus predicted offsets, with probabilities.
+    Multipath,
+}
 
 /// Network configuration.
 #[derive(Config, Debug)]
@@ -30,7 +45,7 @@ pub struct LiRaNetConfig {
     /// Radar sweeps M; 0 turns radar off (the MultiXNet* baseline).
     pub radar_sweeps: usize,
     /// Radar feature channels after temporal fusion.
-    #[config(default = 8)]
+    #[config(default = 4)]
     pub radar_channels: usize,
     /// Hidden and output width of each per-sweep spatial MLP g^m.
     #[config(default = 8)]
@@ -53,9 +68,13 @@ pub struct LiRaNetConfig {
     /// Future waypoints T.
     #[config(default = 6)]
     pub waypoints: usize,
-    /// Trajectory modes (1: single hypothesis).
+    /// Trajectory modes (1 for the single hypothesis; the paper uses 16 for MTP and MultiPath).
     #[config(default = 1)]
     pub modes: usize,
+    /// Trajectory formulation; absent (files written before formulations existed) reads as
+    /// [`TrajectoryFormulation::Single`] for one mode and MTP for more.
+    #[config(default = "None")]
+    pub trajectory: Option<TrajectoryFormulation>,
     /// ROI side, m (paper: 40).
     #[config(default = 40.0)]
     pub roi_size_m: f64,
@@ -150,6 +169,8 @@ pub struct LiRaNet {
     traj_c2: ConvRelu,
     traj_fc: Linear,
     traj_out: Linear,
+    /// MultiPath anchors `[modes, T, 2]` (actor frame, m); not trained.
+    anchors: Option<Param<Tensor<3>>>,
     act: Relu,
     modes: usize,
     waypoints: usize,
@@ -167,6 +188,15 @@ pub struct TrajectoryOutput {
 }
 
 impl LiRaNetConfig {
+    /// The effective trajectory formulation.
+    pub fn formulation(&self) -> TrajectoryFormulation {
+        match self.trajectory {
+            Some(f) => f,
+            None if self.modes > 1 => TrajectoryFormulation::Mtp,
+            None => TrajectoryFormulation::Single,
+        }
+    }
+
     /// Builds the network on `device`.
     pub fn init(&self, device: &Device) -> LiRaNet {
         let [l1, l2, l3] = self.lidar_stem;
@@ -201,6 +231,7 @@ impl LiRaNetConfig {
             traj_c2: ConvRelu::new(f, 2 * f, 3, 2, device),
             traj_fc: LinearConfig::new(2 * f * s.div_ceil(4) * s.div_ceil(4), 256).init(device),
             traj_out: LinearConfig::new(256, self.modes * (self.waypoints * 4 + 1)).init(device),
+            anchors: (self.formulation() == TrajectoryFormulation::Multipath).then(|| Param::from_tensor(Tensor::<3>::zeros([self.modes, self.waypoints, 2], device)).set_require_grad(false)),
             act: Relu::new(),
             modes: self.modes,
             waypoints: self.waypoints,
@@ -210,7 +241,8 @@ impl LiRaNetConfig {
     }
 
     /// Forward FLOPs (multiply-add = 2) of the dense part for a `[H, W]` lidar grid, a radar grid
-    /// `[Hr, Wr]` with K neighbours, plus `objects` trajectory ROIs.
+    /// `[Hr, Wr]` with K neighbours, plus `objects` trajectory ROIs. The radar MLPs are counted
+    /// as if every slot were associated (an upper bound: they run on the associated slots only).
     pub fn flops(&self, lidar_hw: [usize; 2], radar_hw: [usize; 2], k: usize, objects: usize) -> u64 {
         let conv = |cin: usize, cout: usize, kk: usize, hw: [usize; 2]| 2 * (cin * cout * kk * kk * hw[0] * hw[1]) as u64;
         let half = |hw: [usize; 2]| [hw[0].div_ceil(2), hw[1].div_ceil(2)];
@@ -247,10 +279,32 @@ impl LiRaNetConfig {
 }
 
 impl LiRaNet {
-    /// Dense forward: `lidar [B, L·Z, H, W]`, `radar_features [B, M, Hr, Wr, K, 7]` and
-    /// `radar_mask [B, M, Hr, Wr, K]` (ignored when radar is off), `map [B, C, H, W]` →
+    /// Trajectory modes.
+    pub fn modes(&self) -> usize {
+        self.modes
+    }
+
+    /// The MultiPath anchors `[modes, T, 2]`, when the network has them.
+    pub fn anchors(&self) -> Option<Tensor<3>> {
+        self.anchors.as_ref().map(|a| a.val())
+    }
+
+    /// Replaces the MultiPath anchors (`[modes, T, 2]`, actor frame, m). Refused (returns
+    /// `false`) when the network is not MultiPath or the shape differs.
+    pub fn set_anchors(&mut self, anchors: Tensor<3>) -> bool {
+        match &self.anchors {
+            Some(a) if a.val().dims() == anchors.dims() => {
+                self.anchors = Some(Param::from_tensor(anchors).set_require_grad(false));
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Dense forward: `lidar [B, L·Z, H, W]`, the sparse radar slots (ignored when radar is
+    /// off), `map [B, C, H, W]` →
     /// (detection map `[B, 7, H/2, W/2]`, backbone features `[B, F, H/2, W/2]`).
-    pub fn forward(&self, lidar: Tensor<4>, radar_features: Option<(Tensor<6>, Tensor<5>)>, map: Tensor<4>) -> (Tensor<4>, Tensor<4>) {
+    pub fn forward(&self, lidar: Tensor<4>, radar_input: Option<&RadarBatch>, map: Tensor<4>) -> (Tensor<4>, Tensor<4>) {
         let l1 = self.lidar[0].forward(lidar);
         let l2 = self.lidar[1].forward(l1.clone());
         let l3 = self.lidar[2].forward(l2.clone());
@@ -259,8 +313,8 @@ impl LiRaNet {
         let m3 = self.map[2].forward(m2.clone());
         let hw1 = [l1.dims()[2], l1.dims()[3]];
         let (mut x1, mut x2, mut x3) = (vec![l1, m1], vec![l2, m2], vec![l3, m3]);
-        if let (Some(radar), Some((feats, mask))) = (&self.radar, radar_features) {
-            let r1 = upsample(radar.forward(feats, mask), hw1);
+        if let (Some(radar), Some(input)) = (&self.radar, radar_input) {
+            let r1 = upsample(radar.forward(input), hw1);
             let r2 = self.radar_down[0].forward(r1.clone());
             let r3 = self.radar_down[1].forward(r2.clone());
             x1.push(r1);
@@ -295,6 +349,14 @@ impl LiRaNet {
         let x = self.act.forward(self.traj_fc.forward(x.reshape([n, c * h * w])));
         let out = self.traj_out.forward(x); // [N, m·(4T + 1)]
         let wp = out.clone().slice([0..n, 0..m * t * 4]).reshape([n, m, t, 4]);
+        let wp = match &self.anchors {
+            // MultiPath: the header regresses offsets from the fixed anchors.
+            Some(a) => {
+                let xy = wp.clone().slice([0..n, 0..m, 0..t, 0..2]) + a.val().detach().reshape([1, m, t, 2]);
+                Tensor::cat(vec![xy, wp.slice([0..n, 0..m, 0..t, 2..4])], 3)
+            }
+            None => wp,
+        };
         let logits = out.slice([0..n, m * t * 4..m * (t * 4 + 1)]);
         TrajectoryOutput { waypoints: wp, mode_logits: logits }
     }
@@ -315,8 +377,12 @@ mod tests {
             let net = tiny(radar).init(&d);
             let lidar = Tensor::<4>::zeros([1, 10, 32, 32], &d);
             let map = Tensor::<4>::zeros([1, 3, 32, 32], &d);
-            let rf = (radar > 0).then(|| (Tensor::<6>::zeros([1, 2, 8, 8, 1, 7], &d), Tensor::<5>::zeros([1, 2, 8, 8, 1], &d)));
-            let (det, feats) = net.forward(lidar, rf, map);
+            let mut slots = crate::model::input::RadarSlots::new(1, radar, 8, 8);
+            if radar > 0 {
+                slots.push(0, 1, 9, &[1.0, 2.0, 3.0, 0.5, -0.5, 0.1, 0.2]);
+            }
+            let rf = slots.into_batch(&d);
+            let (det, feats) = net.forward(lidar, (radar > 0).then_some(&rf), map);
             assert_eq!(det.dims(), [1, DET_CHANNELS, 16, 16]);
             assert_eq!(feats.dims(), [1, 8, 16, 16]);
             let ext = GridExtent { x_min: -6.4, x_max: 6.4, y_min: -6.4, y_max: 6.4 };
@@ -324,6 +390,33 @@ mod tests {
             assert_eq!(out.waypoints.dims(), [2, 1, 6, 4]);
             assert_eq!(out.mode_logits.dims(), [2, 1]);
         }
+    }
+
+    #[test]
+    fn multipath_waypoints_are_the_anchors_plus_the_regressed_offsets() {
+        let d = Device::flex();
+        let mut net = tiny(0).with_modes(2).with_trajectory(Some(TrajectoryFormulation::Multipath)).init(&d);
+        let feats = Tensor::<4>::random([1, 8, 16, 16], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
+        let ext = GridExtent { x_min: -6.4, x_max: 6.4, y_min: -6.4, y_max: 6.4 };
+        let rois = [Roi { batch: 0, x: 1.0, y: 0.5, yaw: 0.3 }, Roi { batch: 0, x: -2.0, y: 0.0, yaw: 2.0 }];
+        let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
+        let base = v(net.trajectories(feats.clone(), ext, &rois).waypoints); // zero anchors
+        let a: Vec<f32> = (0..2 * 6 * 2).map(|i| i as f32 - 7.0).collect();
+        assert!(net.set_anchors(Tensor::<1>::from_floats(a.as_slice(), &d).reshape([2, 6, 2])));
+        assert!(!net.set_anchors(Tensor::<3>::zeros([3, 6, 2], &d)), "wrong shape refused");
+        let shifted = v(net.trajectories(feats, ext, &rois).waypoints);
+        for n in 0..2 {
+            for m in 0..2 {
+                for t in 0..6 {
+                    let i = ((n * 2 + m) * 6 + t) * 4;
+                    let anchor = [a[(m * 6 + t) * 2], a[(m * 6 + t) * 2 + 1]];
+                    assert!((shifted[i] - base[i] - anchor[0]).abs() < 1e-5 && (shifted[i + 1] - base[i + 1] - anchor[1]).abs() < 1e-5);
+                    assert_eq!((shifted[i + 2], shifted[i + 3]), (base[i + 2], base[i + 3]), "scales do not depend on the anchors");
+                }
+            }
+        }
+        // Single and MTP networks have no anchors to set.
+        assert!(!tiny(0).with_modes(2).init(&d).set_anchors(Tensor::<3>::zeros([2, 6, 2], &d)));
     }
 
     #[test]

@@ -135,9 +135,13 @@ mod tests {
         let dims = cfg.dims();
         let lidar = Tensor::<4>::random([1, ncfg.lidar_channels, dims.height, dims.width], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
         let map = Tensor::<4>::random([1, 3, dims.height, dims.width], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
-        let rf = || Some((Tensor::<6>::ones([1, 5, dims.radar_height, dims.radar_width, 1, 7], &d), Tensor::<5>::ones([1, 5, dims.radar_height, dims.radar_width, 1], &d)));
-        let a = net.forward(lidar.clone(), rf(), map.clone()).0.into_data().try_to_vec::<f32>().unwrap();
-        let b = back.forward(lidar, rf(), map).0.into_data().try_to_vec::<f32>().unwrap();
+        let mut slots = crate::model::input::RadarSlots::new(1, 5, dims.radar_height, dims.radar_width);
+        for (s, cell) in [(0, 0), (0, 5), (2, 5), (4, dims.radar_height * dims.radar_width - 1)] {
+            slots.push(0, s, cell, &[1.0, 2.0, 3.0, 4.0, 5.0, 0.5, -0.5]);
+        }
+        let rf = slots.into_batch(&d);
+        let a = net.forward(lidar.clone(), Some(&rf), map.clone()).0.into_data().try_to_vec::<f32>().unwrap();
+        let b = back.forward(lidar, Some(&rf), map).0.into_data().try_to_vec::<f32>().unwrap();
         assert_eq!(a, b, "save → load must give identical outputs");
         // Another grid: refused, naming the field.
         let mut other = cfg.clone();

@@ -516,11 +516,12 @@ static int test_run_without_model(void) {
 }
 
 static int test_status_strings(void) {
-  for (int s = 0; s <= LIRANET_STATUS_INTERNAL; ++s) {
+  for (int s = 0; s <= LIRANET_STATUS_DEVICE_UNAVAILABLE; ++s) {
     CHECK(liranet_status_str((liranet_status)s) != NULL);
     CHECK(strcmp(liranet_status_str((liranet_status)s), "unknown status") != 0);
   }
   CHECK(strcmp(liranet_status_str(-3), "unknown status") == 0);
+  CHECK(strcmp(liranet_status_str(LIRANET_STATUS_DEVICE_UNAVAILABLE + 1), "unknown status") == 0);
   CHECK(strcmp(liranet_version(), LIRANET_VERSION_STRING) == 0);
   return 0;
 }

@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use liranet::Config;
+use liranet::model::network::TrajectoryFormulation;
 use liranet::pipeline::Pipeline;
 use liranet_tools::render::{self, View};
 use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
@@ -89,6 +90,12 @@ enum Cmd {
         /// Steps between checkpoints.
         #[arg(long, default_value_t = 50)]
         checkpoint_every: usize,
+        /// Trajectory formulation: single, mtp or multipath.
+        #[arg(long, value_enum, default_value = "single")]
+        trajectory: Formulation,
+        /// Trajectory modes (default: 1 for single, 16 for mtp and multipath as in the paper).
+        #[arg(long)]
+        modes: Option<usize>,
         /// Output directory (checkpoint, state, final model).
         #[arg(long)]
         out: PathBuf,
@@ -155,6 +162,27 @@ fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
         return Ok((a..b).collect());
     }
     s.split(',').map(|x| x.trim().parse::<u64>().map_err(|e| format!("--seeds {s:?}: {e}"))).collect()
+}
+
+/// `--trajectory` values.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum Formulation {
+    /// One trajectory per actor.
+    Single,
+    /// MTP: anchor-free modes with probabilities.
+    Mtp,
+    /// MultiPath: k-means anchors plus offsets, with probabilities.
+    Multipath,
+}
+
+impl Formulation {
+    fn into_lib(self) -> TrajectoryFormulation {
+        match self {
+            Formulation::Single => TrajectoryFormulation::Single,
+            Formulation::Mtp => TrajectoryFormulation::Mtp,
+            Formulation::Multipath => TrajectoryFormulation::Multipath,
+        }
+    }
 }
 
 fn main() {
@@ -242,7 +270,7 @@ fn main() {
                 }
             }
         }
-        Cmd::Train { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, out } => {
+        Cmd::Train { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, out } => {
             let mut cfg = load_config(&config);
             if radar_off {
                 cfg.radar.enabled = false;
@@ -251,21 +279,27 @@ fn main() {
             if steps == 0 || batch == 0 || every == 0 || !(lr.is_finite() && lr > 0.0) {
                 fail("--steps, --batch and --every must be > 0 and --lr a positive number");
             }
-            let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every };
+            let trajectory = trajectory.into_lib();
+            let modes = modes.unwrap_or(if trajectory == TrajectoryFormulation::Single { 1 } else { 16 });
+            let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes };
             std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
             std::fs::write(out.join("recipe.json"), serde_json::to_string_pretty(&recipe).unwrap()).unwrap_or_else(|e| fail(e));
             let pb = bar(steps as u64, "training");
-            let mut avg = [0f32; 4];
+            let mut avg = [0f32; 5];
             let r = liranet_tools::train::run::train(
                 &recipe,
                 &out,
                 &mut |s, p| {
                     let k = 0.05;
-                    for (a, v) in avg.iter_mut().zip([p.cls, p.reg, p.traj, p.total]) {
+                    for (a, v) in avg.iter_mut().zip([p.cls, p.reg, p.traj, p.total, p.modes]) {
                         *a = if *a == 0.0 { v } else { (1.0 - k) * *a + k * v };
                     }
                     pb.set_position(s as u64);
-                    pb.set_message(format!("cls {:.3} reg {:.3} traj {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[3]));
+                    pb.set_message(if recipe.modes > 1 {
+                        format!("cls {:.3} reg {:.3} traj {:.2} modes {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[4], avg[3])
+                    } else {
+                        format!("cls {:.3} reg {:.3} traj {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[3])
+                    });
                 },
                 &mut |m| pb.println(m),
             );

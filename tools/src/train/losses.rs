@@ -40,6 +40,46 @@ pub fn laplace_kl<const D: usize>(mu: Tensor<D>, log_b: Tensor<D>, mu_gt: Tensor
     term.sub_scalar(1.0).sum()
 }
 
+/// Cross-entropy of mode logits `[N, M]` against each row's target mode, summed over rows:
+/// `−Σ_n ln softmax(logits_n)[target_n]`.
+pub fn mode_cross_entropy(logits: Tensor<2>, targets: &[usize]) -> Tensor<1> {
+    let [n, m] = logits.dims();
+    let device = logits.device();
+    let log_p = activation::log_softmax(logits, 1).reshape([n * m]);
+    let idx: Vec<i64> = targets.iter().enumerate().map(|(i, &t)| (i * m + t) as i64).collect();
+    log_p.select(0, Tensor::<1, Int>::from_data(TensorData::new(idx, [n]), &device)).sum().neg()
+}
+
+/// Winner-takes-all assignment: for each of `n` actors the mode (of `m`) whose trajectory is
+/// closest to the ground truth in mean Euclidean distance over the valid waypoints (ties: the
+/// lower mode). `candidates` is `[N, M, T, 2]` when `per_actor` (MTP: each actor's predicted
+/// modes), else `[M, T, 2]` shared by all actors (MultiPath: the anchors); `gt` is `[N, T, 2]`
+/// and `valid` `[N, T]` (1 where the waypoint is labelled).
+pub fn winner_modes(candidates: &[f32], per_actor: bool, n: usize, m: usize, t: usize, gt: &[f32], valid: &[f32]) -> Vec<usize> {
+    (0..n)
+        .map(|i| {
+            let base = if per_actor { i * m * t * 2 } else { 0 };
+            let mut best = (f32::INFINITY, 0);
+            for mode in 0..m {
+                let (mut sum, mut cnt) = (0f32, 0f32);
+                for k in 0..t {
+                    if valid[i * t + k] > 0.0 {
+                        let c = &candidates[base + (mode * t + k) * 2..base + (mode * t + k) * 2 + 2];
+                        let g = &gt[(i * t + k) * 2..(i * t + k) * 2 + 2];
+                        sum += (c[0] - g[0]).hypot(c[1] - g[1]);
+                        cnt += 1.0;
+                    }
+                }
+                let d = if cnt > 0.0 { sum / cnt } else { 0.0 };
+                if d < best.0 {
+                    best = (d, mode);
+                }
+            }
+            best.1
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -50,6 +90,30 @@ mod tests {
 
     fn val(t: Tensor<1>) -> f32 {
         t.into_scalar::<f32>()
+    }
+
+    #[test]
+    fn mode_cross_entropy_by_hand() {
+        // Row 0: logits (0, ln 3) → softmax (1/4, 3/4); target 1 → −ln 0.75 = 0.2876821.
+        // Row 1: logits (0, 0) → (1/2, 1/2); target 0 → ln 2 = 0.6931472. Sum 0.9808293.
+        let d = Device::flex();
+        let logits = Tensor::<1>::from_floats([0.0, 3f32.ln(), 0.0, 0.0], &d).reshape([2, 2]);
+        let l = val(mode_cross_entropy(logits, &[1, 0]));
+        assert!((l - 0.980_829_3).abs() < 1e-6, "{l}");
+    }
+
+    #[test]
+    fn winner_takes_all_picks_the_closest_mode_over_valid_waypoints() {
+        // Two modes, two waypoints. Truth (1, 0), (2, 0). Mode 0 = (1, 1), (2, 1): mean distance 1.
+        // Mode 1 = (1, 0), (9, 0): mean 3.5, but only 0 over the first waypoint.
+        let cand = [1.0, 1.0, 2.0, 1.0, 1.0, 0.0, 9.0, 0.0];
+        let gt = [1.0, 0.0, 2.0, 0.0];
+        assert_eq!(winner_modes(&cand, false, 1, 2, 2, &gt, &[1.0, 1.0]), vec![0]);
+        assert_eq!(winner_modes(&cand, false, 1, 2, 2, &gt, &[1.0, 0.0]), vec![1]);
+        // Per-actor candidates: the second actor's modes are swapped.
+        let per = [cand.as_slice(), &[1.0, 0.0, 9.0, 0.0, 1.0, 1.0, 2.0, 1.0]].concat();
+        let gt2 = [gt.as_slice(), &gt].concat();
+        assert_eq!(winner_modes(&per, true, 2, 2, 2, &gt2, &[1.0; 4]), vec![0, 1]);
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! Training (issue 4): the losses of paper §3.5 so far; the loop, schedule and checkpoints come
-//! with the network.
+//! Training (issue 4): losses of paper §3.5, targets, the step, MultiPath anchors, and the
+//! checkpointed run.
 
+pub mod anchors;
 pub mod losses;
 pub mod run;
 pub mod store;

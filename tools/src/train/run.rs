@@ -10,7 +10,7 @@ use burn::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use liranet::Config as RuntimeConfig;
-use liranet::model::network::LiRaNetConfig;
+use liranet::model::network::{LiRaNetConfig, TrajectoryFormulation};
 use liranet::model::weights;
 
 use super::store::{CompactSample, expand};
@@ -41,6 +41,39 @@ pub struct Recipe {
     pub seed: u64,
     /// Steps between checkpoints.
     pub checkpoint_every: usize,
+    /// Trajectory formulation (absent in recipes written before it existed: single).
+    #[serde(default = "single")]
+    pub trajectory: TrajectoryFormulation,
+    /// Trajectory modes (1 for single; the paper uses 16 for MTP and MultiPath).
+    #[serde(default = "one")]
+    pub modes: usize,
+}
+
+fn single() -> TrajectoryFormulation {
+    TrajectoryFormulation::Single
+}
+
+fn one() -> usize {
+    1
+}
+
+/// MultiPath anchors from the training targets: k-means (k = `modes`) over the futures (actor
+/// frame) of every target with its whole future labelled, at most 20 000 of them.
+pub fn anchors_from(data: &[CompactSample], cfg: &RuntimeConfig, modes: usize, seed: u64) -> Result<Vec<f32>, String> {
+    let grid = det_grid(cfg);
+    let t = cfg.waypoints();
+    let mut futures: Vec<Vec<f32>> = data
+        .iter()
+        .flat_map(|s| frame_targets(&s.labels, &grid).objects)
+        .filter(|o| o.future.len() == t && o.future.iter().all(Option::is_some))
+        .map(|o| o.future.iter().flatten().flatten().copied().collect())
+        .collect();
+    if futures.is_empty() {
+        return Err("no training target has a whole future to cluster into anchors".into());
+    }
+    let stride = futures.len().div_ceil(20_000);
+    futures = futures.into_iter().step_by(stride).collect();
+    Ok(super::anchors::kmeans(&futures, modes, 100, seed).into_iter().flatten().collect())
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -78,8 +111,12 @@ pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossP
     let cfg = &recipe.config;
     let device = Device::flex().autodiff();
     device.seed(recipe.seed);
-    let ncfg = LiRaNetConfig::for_runtime(cfg);
-    let (mut net, mut state) = if ckpt.exists() && state_path.exists() {
+    if (recipe.trajectory == TrajectoryFormulation::Single) != (recipe.modes == 1) || recipe.modes == 0 {
+        return Err(format!("{:?} with {} modes: single takes exactly one mode, MTP and MultiPath more", recipe.trajectory, recipe.modes));
+    }
+    let ncfg = LiRaNetConfig::for_runtime(cfg).with_modes(recipe.modes).with_trajectory(Some(recipe.trajectory));
+    let resuming = ckpt.exists() && state_path.exists();
+    let (mut net, mut state) = if resuming {
         let st: State = serde_json::from_str(&std::fs::read_to_string(&state_path).map_err(|e| e.to_string())?).map_err(|e| format!("state.json: {e}"))?;
         if serde_json::to_value(&st.recipe).unwrap() != serde_json::to_value(recipe).unwrap() {
             return Err(format!("{} holds a run of another recipe; use a new --out", out.display()));
@@ -106,6 +143,14 @@ pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossP
         return Err("no training frame holds a vehicle".into());
     }
     message(&format!("{} training samples ({:.0} MB)", data.len(), data.iter().map(|s| s.bytes()).sum::<usize>() as f64 / 1e6));
+    if recipe.trajectory == TrajectoryFormulation::Multipath && !resuming {
+        let a = anchors_from(&data, cfg, recipe.modes, recipe.seed)?;
+        let t = cfg.waypoints();
+        if !net.set_anchors(Tensor::<1>::from_floats(a.as_slice(), &device).reshape([recipe.modes, t, 2])) {
+            return Err("the network has no MultiPath anchors to set".into());
+        }
+        message(&format!("{} MultiPath anchors from k-means over the training futures", recipe.modes));
+    }
     let mut optim = optimizer();
     let settings = TrainSettings { lr: recipe.lr, ..TrainSettings::default() };
     while state.step < recipe.steps {
@@ -149,7 +194,7 @@ mod tests {
     fn an_interrupted_run_resumes_to_the_same_step_count() {
         let mut cfg = RuntimeConfig::compact();
         (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        let recipe = Recipe { config: cfg, seeds: vec![4], seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2 };
+        let recipe = Recipe { config: cfg, seeds: vec![4], seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Multipath, modes: 3 };
         let dir = std::env::temp_dir().join(format!("liranet-train-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         // "Interrupt" after 2 steps by running a 2-step copy of the recipe's state, then resume.
@@ -167,7 +212,11 @@ mod tests {
         let model = train(&recipe, &dir, &mut |s, _| resumed.push(s), &mut |_| {}).unwrap();
         assert_eq!(seen, vec![1, 2]);
         assert_eq!(resumed, vec![3, 4]);
-        assert!(liranet::model::weights::load(&model, &recipe.config, &Device::flex()).is_ok());
+        // The MultiPath anchors (k-means over the futures) survive checkpoint, resume and save.
+        let (net, ncfg) = liranet::model::weights::load(&model, &recipe.config, &Device::flex()).unwrap();
+        assert_eq!((ncfg.modes, ncfg.formulation()), (3, TrajectoryFormulation::Multipath));
+        let a = net.anchors().unwrap().into_data().try_to_vec::<f32>().unwrap();
+        assert!(a.iter().any(|v| v.abs() > 0.1), "anchors set");
         std::fs::remove_dir_all(&dir).ok();
     }
 }

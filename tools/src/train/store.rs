@@ -5,7 +5,7 @@
 use burn::prelude::*;
 
 use liranet::features::radar::RADAR_FEATURE_DIM;
-use liranet::model::input::{ModelInputs, RADAR_FEATURE_SCALE};
+use liranet::model::input::{ModelInputs, RadarSlots};
 
 use crate::sim::dataset::Sample;
 use crate::sim::scene::FrameLabels;
@@ -80,22 +80,14 @@ pub fn expand(samples: &[&CompactSample], device: &Device) -> ModelInputs {
     let map: Vec<f32> = samples.iter().flat_map(|s| s.map_q.iter().map(|&q| q as f32 / 255.0)).collect();
     let [m, hr, wr, kk] = samples[0].radar_shape;
     let radar = (m > 0).then(|| {
-        let slots = m * hr * wr * kk;
-        let mut feats = vec![0f32; b * slots * RADAR_FEATURE_DIM];
-        let mut mask = vec![0f32; b * slots];
+        let mut slots = RadarSlots::new(b, m, hr, wr);
         for (k, s) in samples.iter().enumerate() {
             for (&slot, f) in s.radar_slots.iter().zip(&s.radar_feats) {
-                let base = k * slots + slot as usize;
-                mask[base] = 1.0;
-                for (q, v) in f.iter().enumerate() {
-                    feats[base * RADAR_FEATURE_DIM + q] = v * RADAR_FEATURE_SCALE[q];
-                }
+                let slot = slot as usize;
+                slots.push(k, slot / (hr * wr * kk), (slot / kk) % (hr * wr), f);
             }
         }
-        (
-            Tensor::<6>::from_data(TensorData::new(feats, [b, m, hr, wr, kk, RADAR_FEATURE_DIM]), device),
-            Tensor::<5>::from_data(TensorData::new(mask, [b, m, hr, wr, kk]), device),
-        )
+        slots.into_batch(device)
     });
     ModelInputs {
         lidar: Tensor::<4>::from_data(TensorData::new(lidar, [b, lc, lh, lw]), device),
@@ -111,7 +103,7 @@ mod tests {
     use crate::sim::scene::{Scene, SceneConfig};
 
     #[test]
-    fn compact_samples_expand_to_the_dense_batch() {
+    fn compact_samples_expand_to_the_runtime_batch() {
         let scene = Scene::simulate(&SceneConfig::new(6, 1.5));
         let cfg = liranet::Config::compact();
         let data = samples(&scene, &cfg, 0.5, 4).unwrap();
@@ -125,9 +117,14 @@ mod tests {
         assert_eq!(v(dense.lidar), v(back.lidar));
         let (a, b) = (v(dense.map), v(back.map));
         assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 0.5 / 255.0 + 1e-6), "map within quantisation");
-        let (fa, ma) = dense.radar.unwrap();
-        let (fb, mb) = back.radar.unwrap();
-        assert_eq!(fa.into_data().try_to_vec::<f32>().unwrap(), fb.into_data().try_to_vec::<f32>().unwrap());
-        assert_eq!(ma.into_data().try_to_vec::<f32>().unwrap(), mb.into_data().try_to_vec::<f32>().unwrap());
+        let (ra, rb) = (dense.radar.unwrap(), back.radar.unwrap());
+        assert!(ra.active > 0);
+        assert_eq!((ra.active, ra.sweeps.len()), (rb.active, rb.sweeps.len()));
+        let ints = |t: &Option<Tensor<1, Int>>| t.clone().map(|t| t.into_data().iter::<i64>().collect::<Vec<_>>());
+        assert_eq!(ints(&ra.cells), ints(&rb.cells));
+        for (a, b) in ra.sweeps.iter().zip(&rb.sweeps) {
+            assert_eq!(a.as_ref().map(|s| s.features.clone().into_data().try_to_vec::<f32>().unwrap()), b.as_ref().map(|s| s.features.clone().into_data().try_to_vec::<f32>().unwrap()));
+            assert_eq!(ints(&a.as_ref().map(|s| s.cell.clone())), ints(&b.as_ref().map(|s| s.cell.clone())));
+        }
     }
 }

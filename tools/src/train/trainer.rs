@@ -1,6 +1,7 @@
 //! End-to-end training step: L = L_det + λ L_traj with L_det = focal + α · smooth L1 (paper
-//! §3.5); trajectories are trained on ROIs at the ground-truth boxes (teacher forcing), a single
-//! hypothesis with the Laplace KL per waypoint.
+//! §3.5); trajectories are trained on ROIs at the ground-truth boxes (teacher forcing) with the
+//! Laplace KL per waypoint — of the single hypothesis, or, with several modes (MTP, MultiPath),
+//! of the winning mode plus the cross-entropy of the mode logits against the winner.
 
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
@@ -10,7 +11,7 @@ use liranet::model::input::{ModelInputs, batch};
 use liranet::model::network::LiRaNet;
 use liranet::model::roi::{GridExtent, Roi};
 
-use super::losses::{focal_loss, laplace_kl, smooth_l1};
+use super::losses::{focal_loss, laplace_kl, mode_cross_entropy, smooth_l1, winner_modes};
 use super::targets::{DetGrid, FrameTargets, frame_targets};
 use crate::sim::dataset::Sample;
 
@@ -40,8 +41,10 @@ pub struct LossParts {
     pub cls: f32,
     /// Box regression loss per positive.
     pub reg: f32,
-    /// Trajectory KL per positive.
+    /// Trajectory KL per positive (the winning mode's, with several modes).
     pub traj: f32,
+    /// Mode cross-entropy per positive (0 with one mode).
+    pub modes: f32,
     /// Weighted total.
     pub total: f32,
 }
@@ -68,7 +71,7 @@ pub fn loss(net: &LiRaNet, cfg: &RuntimeConfig, samples: &[&Sample], settings: &
 
 /// Loss of `net` on a prepared batch and its targets.
 pub fn loss_on(net: &LiRaNet, cfg: &RuntimeConfig, inputs: ModelInputs, targets: &[FrameTargets], settings: &TrainSettings, device: &Device) -> (Tensor<1>, LossParts) {
-    let (det, feats) = net.forward(inputs.lidar, inputs.radar, inputs.map);
+    let (det, feats) = net.forward(inputs.lidar, inputs.radar.as_ref(), inputs.map);
     let [b, _, h, w] = det.dims();
     let cls_t: Vec<f32> = targets.iter().flat_map(|t| t.cls.iter().copied()).collect();
     let cls_t = Tensor::<3>::from_data(TensorData::new(cls_t, [b, h, w]), device);
@@ -105,7 +108,23 @@ pub fn loss_on(net: &LiRaNet, cfg: &RuntimeConfig, inputs: ModelInputs, targets:
         }
         let gt = Tensor::<3>::from_data(TensorData::new(gt, [npos, tw, 2]), device);
         let valid = Tensor::<3>::from_data(TensorData::new(valid, [npos, tw, 2]), device);
-        let wp = out.waypoints.slice([0..npos, 0..1, 0..tw, 0..4]).reshape([npos, tw, 4]);
+        // Winner takes all over the modes (MTP: the predicted mode closest to the truth;
+        // MultiPath: the closest anchor), regression on the winner, cross-entropy on the logits.
+        let modes = net.modes();
+        let (wp, l_ce) = if modes == 1 {
+            (out.waypoints.slice([0..npos, 0..1, 0..tw, 0..4]).reshape([npos, tw, 4]), None)
+        } else {
+            let host = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap_or_default();
+            let gt_h = gt.clone().into_data().try_to_vec::<f32>().unwrap_or_default();
+            let valid_h: Vec<f32> = valid.clone().into_data().try_to_vec::<f32>().unwrap_or_default().iter().step_by(2).copied().collect();
+            let winners = match net.anchors() {
+                Some(a) => winner_modes(&a.into_data().try_to_vec::<f32>().unwrap_or_default(), false, npos, modes, tw, &gt_h, &valid_h),
+                None => winner_modes(&host(out.waypoints.clone().slice([0..npos, 0..modes, 0..tw, 0..2])), true, npos, modes, tw, &gt_h, &valid_h),
+            };
+            let rows: Vec<i64> = winners.iter().enumerate().map(|(i, &w)| (i * modes + w) as i64).collect();
+            let wp = out.waypoints.reshape([npos * modes, tw, 4]).select(0, Tensor::<1, Int>::from_data(TensorData::new(rows, [npos]), device));
+            (wp, Some(mode_cross_entropy(out.mode_logits, &winners).div_scalar(norm)))
+        };
         let mu = wp.clone().slice([0..npos, 0..tw, 0..2]);
         let log_b = wp.slice([0..npos, 0..tw, 2..4]).clamp(-5.0, 5.0);
         // Invalid waypoints: replace prediction by the truth so their KL term is a constant.
@@ -114,6 +133,13 @@ pub fn loss_on(net: &LiRaNet, cfg: &RuntimeConfig, inputs: ModelInputs, targets:
         let l_traj = laplace_kl(mu, log_b, gt, settings.b_gt).div_scalar(norm);
         parts.reg = l_reg.clone().into_scalar::<f32>();
         parts.traj = l_traj.clone().into_scalar::<f32>();
+        let l_traj = match l_ce {
+            Some(ce) => {
+                parts.modes = ce.clone().into_scalar::<f32>();
+                l_traj + ce
+            }
+            None => l_traj,
+        };
         total = total + l_reg.mul_scalar(settings.alpha) + l_traj.mul_scalar(settings.lambda);
     }
     parts.total = total.clone().into_scalar::<f32>();
@@ -146,7 +172,7 @@ pub fn step(net: LiRaNet, optim: &mut NetOptimizer, cfg: &RuntimeConfig, samples
 mod tests {
     use super::*;
     use crate::sim::dataset::samples;
-    use liranet::model::network::LiRaNetConfig;
+    use liranet::model::network::{LiRaNetConfig, TrajectoryFormulation};
     use crate::sim::scene::{Scene, SceneConfig};
 
     /// A tiny runtime config: 24 m square at 0.4 m, 2 lidar sweeps × 3 z bins, 2 radar sweeps.
@@ -160,8 +186,8 @@ mod tests {
         c
     }
 
-    #[test]
-    fn a_few_dozen_steps_lower_the_loss() {
+    /// Trains a tiny network `steps` steps on two frames; (first, last) loss parts and the net.
+    fn train_tiny(formulation: TrajectoryFormulation, modes: usize, steps: usize) -> (LossParts, LossParts, LiRaNet) {
         let cfg = tiny();
         let scene = Scene::simulate(&SceneConfig::new(4, 3.0));
         let data = samples(&scene, &cfg, 0.5, 10).unwrap();
@@ -170,25 +196,59 @@ mod tests {
         let batch: Vec<&Sample> = with_objects.into_iter().take(2).collect();
         let device = Device::flex().autodiff();
         device.seed(1);
-        let mut ncfg = LiRaNetConfig::for_runtime(&cfg);
+        let mut ncfg = LiRaNetConfig::for_runtime(&cfg).with_modes(modes).with_trajectory(Some(formulation));
         ncfg.lidar_stem = [8, 8, 8];
         ncfg.blocks = [8, 8, 8];
         ncfg.branch = 4;
         ncfg.features = 8;
         ncfg.roi_samples = 8;
         let mut net = ncfg.init(&device);
+        if formulation == TrajectoryFormulation::Multipath {
+            let futures: Vec<Vec<f32>> = batch.iter().flat_map(|s| frame_targets(&s.labels, &det_grid(&cfg)).objects).map(|o| o.future.iter().flat_map(|f| f.unwrap_or([0.0, 0.0])).collect()).collect();
+            let anchors = crate::train::anchors::kmeans(&futures, modes, 20, 1);
+            let flat: Vec<f32> = anchors.into_iter().flatten().collect();
+            assert!(net.set_anchors(Tensor::<1>::from_floats(flat.as_slice(), &device).reshape([modes, cfg.waypoints(), 2])));
+        }
         let mut optim = optimizer();
         let settings = TrainSettings { lr: 2e-3, ..TrainSettings::default() };
         let mut first = None;
         let mut last = LossParts::default();
-        for _ in 0..30 {
+        for _ in 0..steps {
             let (n, parts) = step(net, &mut optim, &cfg, &batch, &settings, &device);
             net = n;
             first.get_or_insert(parts);
             last = parts;
         }
-        let first = first.unwrap();
+        (first.unwrap(), last, net)
+    }
+
+    #[test]
+    fn a_few_dozen_steps_lower_the_loss() {
+        let (first, last, _) = train_tiny(TrajectoryFormulation::Single, 1, 30);
         println!("loss {first:?} → {last:?}");
+        assert_eq!((first.modes, last.modes), (0.0, 0.0));
         assert!(last.total < 0.7 * first.total, "loss {:.3} → {:.3} ({first:?} → {last:?})", first.total, last.total);
+    }
+
+    #[test]
+    fn multi_hypothesis_training_lowers_trajectory_and_mode_losses_and_keeps_the_anchors() {
+        // Mode cross-entropy starts near ln 4 (uniform over four modes) and must fall, as must
+        // the winner's KL; MultiPath's anchors are fixed, not trained.
+        for formulation in [TrajectoryFormulation::Mtp, TrajectoryFormulation::Multipath] {
+            let (first, last, net) = train_tiny(formulation, 4, 25);
+            println!("{formulation:?}: {first:?} → {last:?}");
+            assert!(first.modes > 0.5 * 4f32.ln() && first.modes < 2.0 * 4f32.ln(), "{formulation:?} initial CE {}", first.modes);
+            assert!(last.modes < 0.8 * first.modes, "{formulation:?} CE {} → {}", first.modes, last.modes);
+            assert!(last.traj < 0.8 * first.traj, "{formulation:?} KL {} → {}", first.traj, last.traj);
+            match formulation {
+                TrajectoryFormulation::Multipath => {
+                    let a = net.anchors().expect("MultiPath keeps its anchors").into_data().try_to_vec::<f32>().unwrap();
+                    assert!(a.iter().any(|v| v.abs() > 0.1), "anchors were set from the futures");
+                    let (_, _, again) = train_tiny(formulation, 4, 1);
+                    assert_eq!(a, again.anchors().unwrap().into_data().try_to_vec::<f32>().unwrap(), "anchors unchanged by 25 steps");
+                }
+                _ => assert!(net.anchors().is_none()),
+            }
+        }
     }
 }

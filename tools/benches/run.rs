@@ -1,0 +1,112 @@
+//! The whole run path — buffers → motion → features → network → decode, what `liranet_run`
+//! executes behind its handle lookup — on the compact preset with the shipped models, over a
+//! held-out simulated scene streamed at its real rates (lidar 20 Hz, five radars, poses 100 Hz),
+//! one run per 10 Hz frame. Radar on (`models/liranet-compact.safetensors`) and radar off
+//! (`models/liranet-compact-radar-off.safetensors`, the MultiXNet* baseline) on the same frames.
+//!
+//! Criterion reports the mean/median of its samples; every single run is also recorded, and the
+//! per-run p50 / p99 are printed and written to
+//! `target/criterion/liranet_run_compact/<variant>/percentiles.json`.
+//! Run: `cargo bench -p liranet-tools --bench run && python3 scripts/bench_medians.py`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use liranet::Config;
+use liranet::pipeline::Pipeline;
+use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Held-out seed (training used 1000–1007, evaluation 5000+).
+const SEED: u64 = 9100;
+
+struct Replayer<'a> {
+    scene: &'a Scene,
+    cfg: Config,
+    weights: PathBuf,
+    pipeline: Pipeline,
+    event: usize,
+    frame: usize,
+}
+
+impl<'a> Replayer<'a> {
+    fn new(scene: &'a Scene, cfg: Config, weights: PathBuf) -> Self {
+        let pipeline = Self::fresh(scene, &cfg, &weights);
+        Replayer { scene, cfg, weights, pipeline, event: 0, frame: 0 }
+    }
+
+    fn fresh(scene: &Scene, cfg: &Config, weights: &Path) -> Pipeline {
+        let p = Pipeline::new(cfg.clone()).expect("config");
+        p.load_model(weights).expect("weights");
+        scene.set_map(&p).expect("map");
+        p
+    }
+
+    /// Pushes events up to the next 10 Hz lidar frame past the history warm-up; its time.
+    fn next_frame(&mut self) -> i64 {
+        let first = self.scene.labels[0].t_us;
+        let warmup = (self.cfg.history_window_s() * 1e6) as i64;
+        loop {
+            if self.event == self.scene.events.len() {
+                self.pipeline = Self::fresh(self.scene, &self.cfg, &self.weights);
+                (self.event, self.frame) = (0, 0);
+            }
+            let e = &self.scene.events[self.event];
+            self.event += 1;
+            e.push(&self.pipeline).expect("push");
+            if let Event::Lidar { t, .. } = e {
+                let f = self.frame;
+                self.frame += 1;
+                if f % 2 == 0 && t - first >= warmup {
+                    return *t;
+                }
+            }
+        }
+    }
+}
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    let i = ((sorted.len() - 1) as f64 * q).round() as usize;
+    sorted[i]
+}
+
+fn bench(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf();
+    let scene = Scene::simulate(&SceneConfig::new(SEED, 12.0));
+    let mut g = c.benchmark_group("liranet_run_compact");
+    g.sample_size(40).measurement_time(Duration::from_secs(12));
+    let mut summary = Vec::new();
+    for (name, radar, file) in [("radar_on", true, "liranet-compact.safetensors"), ("radar_off", false, "liranet-compact-radar-off.safetensors")] {
+        let mut cfg = Config::compact();
+        cfg.radar.enabled = radar;
+        let mut rp = Replayer::new(&scene, cfg, root.join("models").join(file));
+        let mut runs: Vec<f64> = Vec::new();
+        g.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let t = rp.next_frame();
+                    let t0 = Instant::now();
+                    let out = rp.pipeline.run(t).expect("run");
+                    let dt = t0.elapsed();
+                    black_box(out);
+                    total += dt;
+                    runs.push(dt.as_secs_f64() * 1e3);
+                }
+                total
+            })
+        });
+        runs.sort_by(f64::total_cmp);
+        let (p50, p99) = (percentile(&runs, 0.5), percentile(&runs, 0.99));
+        println!("liranet_run_compact/{name}: {} runs, p50 {p50:.2} ms, p99 {p99:.2} ms", runs.len());
+        let dir = root.join("target/criterion/liranet_run_compact").join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("percentiles.json"), format!("{{\"runs\": {}, \"p50_ms\": {p50}, \"p99_ms\": {p99}}}\n", runs.len())).unwrap();
+        summary.push(p50);
+    }
+    g.finish();
+    println!("liranet_run_compact: radar on / off p50 ratio {:.3}", summary[0] / summary[1]);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
