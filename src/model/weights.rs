@@ -107,6 +107,19 @@ pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Devi
     Ok((net, net_cfg))
 }
 
+/// What a weights file was trained for: its runtime config and network config (from the
+/// metadata only; no tensor is read).
+pub fn read_configs(path: &std::path::Path) -> Result<(RuntimeConfig, LiRaNetConfig)> {
+    let what = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| Error::Weights(format!("cannot read weights file {what}: {e}")))?;
+    let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes).map_err(|e| Error::Weights(format!("{what}: not a safetensors file: {e}")))?;
+    let md = meta.metadata().clone().unwrap_or_default();
+    let get = |k: &str| md.get(k).ok_or_else(|| Error::Weights(format!("{what}: metadata lacks {k} (not a liranet weights file?)")));
+    let cfg: RuntimeConfig = serde_json::from_str(get("liranet.config")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.config metadata: {e}")))?;
+    let net: LiRaNetConfig = serde_json::from_str(get("liranet.network")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.network metadata: {e}")))?;
+    Ok((cfg, net))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,6 +145,8 @@ mod tests {
         let p = dir.join("w.safetensors");
         save(&net, &ncfg, &cfg, &p).unwrap();
         let (back, _) = load(&p, &cfg, &d).unwrap();
+        let (rc, nc) = read_configs(&p).unwrap();
+        assert_eq!((serde_json::to_value(&rc).unwrap(), nc.lidar_stem, nc.modes), (serde_json::to_value(&cfg).unwrap(), ncfg.lidar_stem, ncfg.modes));
         let dims = cfg.dims();
         let lidar = Tensor::<4>::random([1, ncfg.lidar_channels, dims.height, dims.width], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
         let map = Tensor::<4>::random([1, 3, dims.height, dims.width], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);

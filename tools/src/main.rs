@@ -117,6 +117,53 @@ enum Cmd {
         #[arg(long, default_value_t = 20.0)]
         seconds: f64,
     },
+    /// The paper's evaluation protocol on held-out seeds: detection AP, ADE/FDE at 60/80 % recall
+    /// (all, moving), minADE_k, calibration, the Kalman detect-track-predict baseline, and the
+    /// Fig. 4 breakdown plots (radar model against no-radar model).
+    Eval {
+        /// Weights files, `PATH` or `PATH=LABEL`, repeated; each runs with the config it was
+        /// trained for. The first radar and the first no-radar model are compared.
+        #[arg(long = "model", required = true)]
+        models: Vec<String>,
+        /// Held-out scene seeds: "A..B" or "a,b,c" (disjoint from the training seeds).
+        #[arg(long, default_value = "5000..5010")]
+        seeds: String,
+        /// Seconds per scene.
+        #[arg(long, default_value_t = 20.0)]
+        seconds: f64,
+        /// Folder for the breakdown PNGs (needs a radar and a no-radar model).
+        #[arg(long)]
+        plots: Option<PathBuf>,
+        /// Also write the markdown report to this file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The paper's radar ablations (history, K and d, radar-grid resolution) by short training
+    /// runs on the compact preset, each evaluated on held-out seeds; prints the plan and its cost
+    /// first.
+    Ablate {
+        /// Optimisation steps per variant.
+        #[arg(long, default_value_t = 600)]
+        steps: usize,
+        /// Training scene seeds.
+        #[arg(long, default_value = "1000..1008")]
+        train_seeds: String,
+        /// Held-out evaluation seeds.
+        #[arg(long, default_value = "5000..5004")]
+        seeds: String,
+        /// Seconds per evaluation scene.
+        #[arg(long, default_value_t = 20.0)]
+        seconds: f64,
+        /// Only these variants (comma-separated names); default all.
+        #[arg(long)]
+        only: Option<String>,
+        /// Where the runs go (each variant resumes from its own checkpoint).
+        #[arg(long, default_value = "runs/ablate")]
+        out: PathBuf,
+        /// Print the plan and the estimated cost, train nothing.
+        #[arg(long)]
+        dry_run: bool,
+    },
     /// Print a preset's config JSON, or validate a config file, or print tensor shapes.
     Config {
         /// Preset name (compact, nuscenes_paper).
@@ -321,6 +368,97 @@ fn main() {
                 "| {} | {} | {:.3} | {:.3} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2} |",
                 r.frames, r.ground_truth, r.ap50, r.ap70, r.fde_pairs, r.fde_model, r.fde_cv, r.moving_pairs, r.fde_model_moving, r.fde_cv_moving
             );
+        }
+        Cmd::Eval { models, seeds, seconds, plots, out } => {
+            use liranet_tools::eval::{plots as pl, protocol, tables};
+            let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
+            let models: Vec<(PathBuf, String)> = models
+                .iter()
+                .map(|m| match m.split_once('=') {
+                    Some((p, l)) => (PathBuf::from(p), l.to_string()),
+                    None => (PathBuf::from(m), PathBuf::from(m).file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_string()),
+                })
+                .collect();
+            let pb = bar((models.len() * seeds.len()) as u64, "evaluating");
+            let mut results = Vec::new();
+            for (mi, (path, label)) in models.iter().enumerate() {
+                let (cfg, _) = liranet::model::weights::read_configs(path).unwrap_or_else(|e| fail(e));
+                pb.set_message(label.clone());
+                let frames = protocol::collect(&cfg, path, &seeds, seconds, &mut |k| pb.set_position((mi * seeds.len() + k) as u64)).unwrap_or_else(|e| fail(e));
+                let rep = protocol::report(label, &cfg, &frames);
+                results.push((rep, frames));
+            }
+            pb.finish_and_clear();
+            let reports: Vec<protocol::ModelReport> = results.iter().map(|r| r.0.clone()).collect();
+            let radar = results.iter().find(|r| r.0.radar);
+            let off = results.iter().find(|r| !r.0.radar);
+            let mut md = format!(
+                "Held-out seeds {:?}, {} s each, 10 Hz frames after the history warm-up.\n\n### Detection\n\n{}\n### Trajectories at fixed recall (most probable mode; ADE over t = 0, 1, 2, 3 s, FDE at 3 s, metres)\n\n{}\n{}\n### Multiple hypotheses (80 % recall)\n\n{}",
+                seeds,
+                seconds,
+                tables::detection_table(&reports),
+                tables::trajectory_table(&reports),
+                tables::comparisons(radar.map(|r| &r.0), off.map(|r| &r.0)),
+                tables::multi_table(&reports)
+            );
+            if let (Some(dir), Some(r), Some(o)) = (&plots, radar, off) {
+                std::fs::create_dir_all(dir).unwrap_or_else(|e| fail(format!("{}: {e}", dir.display())));
+                md.push_str(&format!("\n### Breakdowns: FDE change with radar ({} vs {}, 80 % recall)\n\n| attribute | bin | FDE radar (n) | FDE no radar (n) | change |\n|---|---|---|---|---|\n", r.0.label, o.0.label));
+                for a in &pl::ATTRIBUTES {
+                    let bins = pl::breakdown(a, (&r.1, &r.0.recall_points[1]), (&o.1, &o.0.recall_points[1]));
+                    let path = dir.join(format!("breakdown_{}.png", a.name));
+                    pl::draw(a, &bins, &path).unwrap_or_else(|e| fail(e));
+                    for b in &bins {
+                        md.push_str(&format!("| {} | {} | {:.2} ({}) | {:.2} ({}) | {} |\n", a.name, b.label, b.radar.0, b.radar.1, b.no_radar.0, b.no_radar.1, tables::relative(b.radar.0, b.no_radar.0)));
+                    }
+                    eprintln!("wrote {}", path.display());
+                }
+            }
+            println!("{md}");
+            if let Some(o) = out {
+                std::fs::write(&o, &md).unwrap_or_else(|e| fail(format!("{}: {e}", o.display())));
+            }
+        }
+        Cmd::Ablate { steps, train_seeds, seeds, seconds, only, out, dry_run } => {
+            use liranet_tools::eval::protocol;
+            use liranet_tools::train::ablation;
+            let train_seeds = parse_seeds(&train_seeds).unwrap_or_else(|e| fail(e));
+            let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
+            let mut variants = ablation::variants(&Config::compact());
+            if let Some(o) = &only {
+                let keep: Vec<&str> = o.split(',').map(str::trim).collect();
+                if let Some(bad) = keep.iter().find(|k| !variants.iter().any(|v| v.name == **k)) {
+                    fail(format!("--only: no variant {bad:?} (have: {})", variants.iter().map(|v| v.name).collect::<Vec<_>>().join(", ")));
+                }
+                variants.retain(|v| keep.contains(&v.name));
+            }
+            println!("| variant | what | radar sweeps / history | K | d (cells) | radar grid |\n|---|---|---|---|---|---|");
+            for v in &variants {
+                let r = &v.config.radar;
+                println!("| {} | {} | {} / {} s | {} | {} | {} × lidar |", v.name, v.what, r.sweeps, r.history_s, r.neighbors, r.max_distance_cells.map(|d| d.to_string()).unwrap_or("∞".into()), r.grid_ratio);
+            }
+            let per_step = ablation::seconds_per_step(&variants[0].config).unwrap_or_else(|e| fail(e));
+            let per_eval = 2.5 * seeds.len() as f64 * seconds / 20.0 * 10.0;
+            let total = variants.len() as f64 * (steps as f64 * per_step + 60.0 + per_eval);
+            println!(
+                "\ncost: {} variants × ({steps} steps × {per_step:.2} s measured + ~60 s simulating the training scenes + ~{per_eval:.0} s evaluating) ≈ {:.0} min on this machine",
+                variants.len(),
+                total / 60.0
+            );
+            if dry_run {
+                return;
+            }
+            println!("\n| variant | AP@0.5 | AP@0.7 | FDE all, 80 % | FDE moving, 80 % | steps |\n|---|---|---|---|---|---|");
+            for v in &variants {
+                let dir = out.join(v.name);
+                let recipe = liranet_tools::train::run::Recipe { config: v.config.clone(), seeds: train_seeds.clone(), seconds: 20.0, every: 4, steps, batch: 2, lr: 4e-4, seed: 1, checkpoint_every: 50, trajectory: TrajectoryFormulation::Single, modes: 1 };
+                let pb = bar(steps as u64, v.name);
+                let model = liranet_tools::train::run::train(&recipe, &dir, &mut |s, _| pb.set_position(s as u64), &mut |m| pb.set_message(m.to_string())).unwrap_or_else(|e| fail(e));
+                pb.finish_and_clear();
+                let frames = protocol::collect(&v.config, &model, &seeds, seconds, &mut |_| {}).unwrap_or_else(|e| fail(e));
+                let r = protocol::report(v.name, &v.config, &frames);
+                println!("| {} | {:.3} | {:.3} | {:.2} | {:.2} | {steps} |", v.name, r.ap[0], r.ap[1], r.recall_points[1].all.fde, r.recall_points[1].moving.fde);
+            }
         }
         Cmd::Info => {
             use burn::module::Module;

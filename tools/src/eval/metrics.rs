@@ -1,4 +1,7 @@
-//! Matching and average precision.
+//! Matching, average precision, the fixed-recall operating point, displacement errors (paper
+//! eq. 2), minADE over the top-k modes and Laplace calibration. Rotated IoU is the runtime's
+//! `liranet::decode::rotated_iou` (hand-checked cases beside it: shifted, 45°, crossed, disjoint,
+//! touching, nested).
 
 use liranet::decode::{BevBox, rotated_iou};
 
@@ -59,6 +62,61 @@ pub fn average_precision(mut scored: Vec<(f64, bool)>, num_gt: usize) -> f64 {
     ap
 }
 
+/// The operating point that first reaches `recall`: the score of the detection (sorted by
+/// score, highest first) at which the true positives reach `recall · num_gt`; `None` when all
+/// detections together stay below that recall. Detections scoring at least the returned
+/// threshold make up the operating point.
+pub fn threshold_for_recall(scored: &[(f64, bool)], num_gt: usize, recall: f64) -> Option<f64> {
+    if num_gt == 0 {
+        return None;
+    }
+    let mut s: Vec<(f64, bool)> = scored.to_vec();
+    s.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let need = (recall * num_gt as f64 - 1e-9).ceil().max(1.0) as usize;
+    let mut tp = 0;
+    for (score, t) in s {
+        if t {
+            tp += 1;
+            if tp >= need {
+                return Some(score);
+            }
+        }
+    }
+    None
+}
+
+/// Euclidean error of each predicted point against the truth; `None` where the truth is unknown.
+pub fn displacement(pred: &[[f64; 2]], truth: &[Option<[f64; 2]>]) -> Vec<Option<f64>> {
+    pred.iter().zip(truth).map(|(p, t)| t.map(|t| (p[0] - t[0]).hypot(p[1] - t[1]))).collect()
+}
+
+/// (ADE, FDE) of paper eq. 2 over the given time points (the runtime evaluation uses t = 0, 1,
+/// 2, 3 s): ADE the mean error over the points, FDE the error at the last. `None` unless every
+/// point has a truth.
+pub fn ade_fde(pred: &[[f64; 2]], truth: &[Option<[f64; 2]>]) -> Option<(f64, f64)> {
+    let d = displacement(pred, truth);
+    if d.is_empty() || d.iter().any(Option::is_none) {
+        return None;
+    }
+    let d: Vec<f64> = d.into_iter().flatten().collect();
+    Some((d.iter().sum::<f64>() / d.len() as f64, *d.last().unwrap()))
+}
+
+/// minADE_k: the smallest ADE among the first `k` modes (`modes` sorted by probability, most
+/// probable first; fewer than `k` modes use them all).
+pub fn min_ade(modes: &[Vec<[f64; 2]>], truth: &[Option<[f64; 2]>], k: usize) -> Option<f64> {
+    modes.iter().take(k.max(1)).filter_map(|m| ade_fde(m, truth).map(|(a, _)| a)).min_by(f64::total_cmp)
+}
+
+/// Laplace calibration counts: per axis, how many of the (error, scale) pairs have
+/// `|error| ≤ scale`. For a calibrated Laplace the share is `1 − e⁻¹ ≈ 63.2 %`.
+pub fn within_one_scale(pairs: &[(f64, f64)]) -> usize {
+    pairs.iter().filter(|(e, b)| e.abs() <= *b).count()
+}
+
+/// The nominal share of a Laplace within one scale of its centre.
+pub const LAPLACE_WITHIN_ONE_SCALE: f64 = 0.632_120_558_828_557_7;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,5 +144,46 @@ mod tests {
         assert_eq!(m, vec![Some(0), None]);
         // Below the IoU threshold nothing matches: IoU(far, g) = 3·2 / (8 + 8 − 6) = 0.6 < 0.7.
         assert_eq!(match_frame(&[(far, 0.9)], &[g], 0.7), vec![None]);
+    }
+
+    #[test]
+    fn fixed_recall_threshold_on_a_hand_made_score_list() {
+        // 4 ground truths; by score: 0.9 TP, 0.8 FP, 0.7 TP, 0.6 TP, 0.5 FP, 0.4 TP.
+        let s = vec![(0.5, false), (0.9, true), (0.7, true), (0.4, true), (0.8, false), (0.6, true)];
+        // 60 % of 4 = 2.4 → 3 TPs, reached at 0.6; 80 % → 3.2 → 4 TPs at 0.4; 50 % → 2 at 0.7.
+        assert_eq!(threshold_for_recall(&s, 4, 0.6), Some(0.6));
+        assert_eq!(threshold_for_recall(&s, 4, 0.8), Some(0.4));
+        assert_eq!(threshold_for_recall(&s, 4, 0.5), Some(0.7));
+        // 5 ground truths: 80 % needs 4 TPs — reached; 100 % needs 5 — never.
+        assert_eq!(threshold_for_recall(&s, 5, 0.8), Some(0.4));
+        assert_eq!(threshold_for_recall(&s, 5, 1.0), None);
+        assert_eq!(threshold_for_recall(&s, 0, 0.5), None);
+    }
+
+    #[test]
+    fn displacement_errors_by_hand() {
+        let truth: Vec<Option<[f64; 2]>> = vec![Some([0.0, 0.0]), Some([10.0, 0.0]), Some([20.0, 1.0]), Some([30.0, 3.0])];
+        let exact: Vec<[f64; 2]> = truth.iter().map(|t| t.unwrap()).collect();
+        assert_eq!(ade_fde(&exact, &truth), Some((0.0, 0.0)));
+        // A constant offset of (3, 4) m: every error 5 m → ADE = FDE = 5.
+        let off: Vec<[f64; 2]> = exact.iter().map(|p| [p[0] + 3.0, p[1] + 4.0]).collect();
+        let (a, f) = ade_fde(&off, &truth).unwrap();
+        assert!((a - 5.0).abs() < 1e-12 && (f - 5.0).abs() < 1e-12);
+        // Errors 0, 1, 2, 3 m along x: ADE 1.5, FDE 3.
+        let grow: Vec<[f64; 2]> = exact.iter().enumerate().map(|(k, p)| [p[0] + k as f64, p[1]]).collect();
+        assert_eq!(ade_fde(&grow, &truth), Some((1.5, 3.0)));
+        // An unlabelled point: no figure.
+        let mut partial = truth.clone();
+        partial[3] = None;
+        assert_eq!(ade_fde(&exact, &partial), None);
+        // minADE over modes: the best of the first k.
+        let modes = vec![off.clone(), grow.clone(), exact.clone()];
+        assert_eq!(min_ade(&modes, &truth, 1), Some(5.0));
+        assert_eq!(min_ade(&modes, &truth, 2), Some(1.5));
+        assert_eq!(min_ade(&modes, &truth, 3), Some(0.0));
+        assert_eq!(min_ade(&modes, &truth, 15), Some(0.0));
+        // Calibration: 2 of 3 errors inside their scale.
+        assert_eq!(within_one_scale(&[(0.5, 1.0), (-1.0, 1.0), (2.0, 1.0)]), 2);
+        assert!((LAPLACE_WITHIN_ONE_SCALE - (1.0 - (-1f64).exp())).abs() < 1e-15);
     }
 }

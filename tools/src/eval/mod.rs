@@ -1,7 +1,11 @@
-//! Evaluation (sanity level for issue 4; the paper's full protocol is issue 5): detections are
-//! matched to labels by rotated IoU, AP by all-point interpolation of the precision–recall curve,
-//! FDE at the horizon over true positives against a constant-velocity extrapolation of the same
-//! detections (velocity from matching the previous run's detections).
+//! Evaluation: the sanity check of issue 4 and the paper's protocol (issue 5) — matching by
+//! rotated IoU, AP by all-point interpolation of the precision–recall curve, ADE/FDE at fixed
+//! recall (all and moving), minADE_k, Laplace calibration, the classical detect-track-predict
+//! baseline, markdown tables and the Fig. 4 breakdown plots.
 
+pub mod baseline;
 pub mod metrics;
+pub mod plots;
+pub mod protocol;
 pub mod sanity;
+pub mod tables;

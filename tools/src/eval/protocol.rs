@@ -1,0 +1,350 @@
+//! The paper's evaluation protocol (§4) on simulated held-out scenes: a model is replayed through
+//! the runtime at 10 Hz after the history warm-up; per frame the ground truth (vehicles inside
+//! the grid with ≥ 1 lidar point) and the detections with their modes are recorded; the metrics
+//! are then computed from the records:
+//!
+//! - detection: greedy matching by score at rotated IoU ≥ 0.5 (and 0.7), AP with all-point
+//!   interpolation ([`super::metrics::average_precision`]);
+//! - trajectories at a fixed recall (60 %, 80 %): the score threshold that first reaches the
+//!   recall at IoU 0.5; over its true positives whose truth is labelled to 3 s, ADE over
+//!   t = 0, 1, 2, 3 s and FDE at 3 s (eq. 2) of the most probable mode (t = 0 is the detected box
+//!   centre); "moving" = ground-truth speed > 0.5 m/s (`sim::scene::MOVING_SPEED`);
+//! - minADE_k over the k most probable modes, k = 1, 3, 5, 10, 15, at 80 % recall;
+//! - calibration: the share of waypoint errors (per axis of the reference frame, all six
+//!   waypoints) within one predicted Laplace scale, against the nominal 63.2 %.
+
+use liranet::Config;
+use liranet::decode::BevBox;
+use liranet::pipeline::Pipeline;
+
+use super::metrics::{LAPLACE_WITHIN_ONE_SCALE, ade_fde, average_precision, match_frame, min_ade, threshold_for_recall, within_one_scale};
+use crate::sim::scene::{FrameLabels, Scene, SceneConfig};
+
+/// A ground-truth vehicle of one frame, in the frame's reference (ego) frame.
+#[derive(Debug, Clone)]
+pub struct GtRecord {
+    /// Box.
+    pub bbox: BevBox,
+    /// Future centres at `step, 2·step, …, horizon` (None where unlabelled).
+    pub future: Vec<Option<[f64; 2]>>,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Signed longitudinal acceleration, m/s².
+    pub accel: f64,
+    /// Speed above the "moving" threshold.
+    pub moving: bool,
+    /// Lidar points on the vehicle in the current sweep.
+    pub lidar_points: u32,
+    /// Distance to the ego, m.
+    pub distance: f64,
+}
+
+/// One decoded detection.
+#[derive(Debug, Clone)]
+pub struct DetRecord {
+    /// Box.
+    pub bbox: BevBox,
+    /// Score.
+    pub score: f64,
+    /// Modes, most probable first: (probability, waypoints `[x, y, σx, σy]` at `step, 2·step, …`).
+    pub modes: Vec<(f64, Vec<[f64; 4]>)>,
+}
+
+/// One evaluated frame.
+#[derive(Debug, Clone)]
+pub struct FrameRecord {
+    /// Scene seed.
+    pub seed: u64,
+    /// Reference time, µs.
+    pub t_us: i64,
+    /// The frame's labels' ego pose (for world ↔ reference transforms; objects dropped).
+    pub ego: FrameLabels,
+    /// Ground truth.
+    pub gts: Vec<GtRecord>,
+    /// Detections.
+    pub dets: Vec<DetRecord>,
+}
+
+/// Replays `model` (with the runtime config it was trained for) over `seeds`.
+pub fn collect(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f64, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrameRecord>, String> {
+    let mut frames = Vec::new();
+    let steps = cfg.waypoints();
+    for (si, &seed) in seeds.iter().enumerate() {
+        let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
+        let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
+        p.load_model(model).map_err(|e| e.to_string())?;
+        let first = scene.labels[0].t_us;
+        let mut err = None;
+        scene
+            .replay(&p, |i, l| {
+                if err.is_some() || i % 2 != 0 || l.t_us - first < (cfg.history_window_s() * 1e6) as i64 {
+                    return;
+                }
+                let out = match p.run(l.t_us) {
+                    Ok(o) => o,
+                    Err(e) => {
+                        err = Some(e.to_string());
+                        return;
+                    }
+                };
+                let ego_yaw = l.ego_yaw();
+                let gts = l
+                    .objects
+                    .iter()
+                    .filter_map(|o| {
+                        let c = l.world_to_ego([o.x, o.y]);
+                        if o.lidar_points == 0 || c[0] < cfg.lidar.x_min || c[0] >= cfg.lidar.x_max || c[1] < cfg.lidar.y_min || c[1] >= cfg.lidar.y_max {
+                            return None;
+                        }
+                        Some(GtRecord {
+                            bbox: BevBox { x: c[0], y: c[1], yaw: o.yaw - ego_yaw, length: o.length, width: o.width },
+                            future: (0..steps).map(|k| o.future.get(k).copied().flatten().map(|f| l.world_to_ego(f))).collect(),
+                            speed: o.speed,
+                            accel: o.accel,
+                            moving: o.moving,
+                            lidar_points: o.lidar_points,
+                            distance: c[0].hypot(c[1]),
+                        })
+                    })
+                    .collect();
+                let dets = out
+                    .detections
+                    .iter()
+                    .map(|d| DetRecord {
+                        bbox: d.bbox,
+                        score: d.score,
+                        modes: d.modes.iter().map(|m| (m.probability, m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect())).collect(),
+                    })
+                    .collect();
+                frames.push(FrameRecord { seed, t_us: l.t_us, ego: FrameLabels { t_us: l.t_us, ego_pose: l.ego_pose, objects: Vec::new() }, gts, dets });
+            })
+            .map_err(|e| e.to_string())?;
+        if let Some(e) = err {
+            return Err(e);
+        }
+        progress(si + 1);
+    }
+    Ok(frames)
+}
+
+/// A true positive at IoU 0.5: frame, detection and ground-truth indices, score.
+#[derive(Debug, Clone, Copy)]
+pub struct TruePositive {
+    /// Frame index.
+    pub frame: usize,
+    /// Detection index in the frame.
+    pub det: usize,
+    /// Ground-truth index in the frame.
+    pub gt: usize,
+    /// Detection score.
+    pub score: f64,
+}
+
+/// Detection matching over all frames at `iou`: (score, TP) per detection, the TPs, and the
+/// number of ground-truth vehicles.
+pub fn match_all(frames: &[FrameRecord], iou: f64) -> (Vec<(f64, bool)>, Vec<TruePositive>, usize) {
+    let (mut scored, mut tps, mut ngt) = (Vec::new(), Vec::new(), 0);
+    for (fi, f) in frames.iter().enumerate() {
+        let dets: Vec<(BevBox, f64)> = f.dets.iter().map(|d| (d.bbox, d.score)).collect();
+        let gts: Vec<BevBox> = f.gts.iter().map(|g| g.bbox).collect();
+        ngt += gts.len();
+        for (k, m) in match_frame(&dets, &gts, iou).into_iter().enumerate() {
+            scored.push((dets[k].1, m.is_some()));
+            if let Some(g) = m {
+                tps.push(TruePositive { frame: fi, det: k, gt: g, score: dets[k].1 });
+            }
+        }
+    }
+    (scored, tps, ngt)
+}
+
+/// Indices of the waypoints at 1, 2, 3 s (… up to the horizon) among `step, 2·step, …`.
+pub fn whole_second_indices(cfg: &Config) -> Vec<usize> {
+    let step = cfg.prediction.step_s;
+    let n = cfg.waypoints();
+    (1..=cfg.prediction.horizon_s.round() as usize).filter_map(|s| ((s as f64 / step).round() as usize).checked_sub(1)).filter(|&k| k < n).collect()
+}
+
+/// The points of eq. 2 for a detection: its box centre (t = 0) then the chosen waypoints.
+pub fn eq2_points(bbox: &BevBox, waypoints: &[[f64; 2]], idx: &[usize]) -> Vec<[f64; 2]> {
+    std::iter::once([bbox.x, bbox.y]).chain(idx.iter().map(|&k| waypoints[k])).collect()
+}
+
+/// The truth at the points of eq. 2.
+pub fn eq2_truth(gt: &GtRecord, idx: &[usize]) -> Vec<Option<[f64; 2]>> {
+    std::iter::once(Some([gt.bbox.x, gt.bbox.y])).chain(idx.iter().map(|&k| gt.future.get(k).copied().flatten())).collect()
+}
+
+/// Mean ADE / FDE over a set of errors.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DisplacementStats {
+    /// Pairs averaged.
+    pub n: usize,
+    /// Mean ADE, m.
+    pub ade: f64,
+    /// Mean FDE, m.
+    pub fde: f64,
+}
+
+impl DisplacementStats {
+    /// Averages `(ade, fde)` pairs (NaN when empty).
+    pub fn of(errors: &[(f64, f64)]) -> Self {
+        let n = errors.len();
+        let m = |f: fn(&(f64, f64)) -> f64| if n > 0 { errors.iter().map(f).sum::<f64>() / n as f64 } else { f64::NAN };
+        DisplacementStats { n, ade: m(|e| e.0), fde: m(|e| e.1) }
+    }
+}
+
+/// Trajectory figures at one fixed recall.
+#[derive(Debug, Clone, Default)]
+pub struct RecallPoint {
+    /// Target recall.
+    pub recall: f64,
+    /// The score threshold (None: the recall is never reached; then all detections are used).
+    pub threshold: Option<f64>,
+    /// All true positives with a 3 s truth.
+    pub all: DisplacementStats,
+    /// Moving ones.
+    pub moving: DisplacementStats,
+    /// The TPs used (frame, det, gt) with their (ADE, FDE).
+    pub pairs: Vec<(TruePositive, f64, f64)>,
+}
+
+/// A predictor of eq. 2 points for a true positive (the model's most probable mode, a baseline…).
+pub type Predictor<'a> = dyn Fn(&TruePositive) -> Option<Vec<[f64; 2]>> + 'a;
+
+/// Trajectory errors at `recall` of the TPs (at IoU 0.5) scoring at least the recall's
+/// threshold, with points from `predict`.
+pub fn at_recall(frames: &[FrameRecord], cfg: &Config, scored: &[(f64, bool)], tps: &[TruePositive], ngt: usize, recall: f64, predict: &Predictor) -> RecallPoint {
+    let threshold = threshold_for_recall(scored, ngt, recall);
+    let idx = whole_second_indices(cfg);
+    let mut pairs = Vec::new();
+    for tp in tps.iter().filter(|t| threshold.is_none_or(|th| t.score >= th)) {
+        let gt = &frames[tp.frame].gts[tp.gt];
+        let Some(pred) = predict(tp) else { continue };
+        if let Some((a, f)) = ade_fde(&pred, &eq2_truth(gt, &idx)) {
+            pairs.push((*tp, a, f));
+        }
+    }
+    let all: Vec<(f64, f64)> = pairs.iter().map(|p| (p.1, p.2)).collect();
+    let moving: Vec<(f64, f64)> = pairs.iter().filter(|p| frames[p.0.frame].gts[p.0.gt].moving).map(|p| (p.1, p.2)).collect();
+    RecallPoint { recall, threshold, all: DisplacementStats::of(&all), moving: DisplacementStats::of(&moving), pairs }
+}
+
+/// The model's own prediction: the most probable mode's points of eq. 2.
+pub fn model_prediction<'a>(frames: &'a [FrameRecord], cfg: &Config) -> impl Fn(&TruePositive) -> Option<Vec<[f64; 2]>> + 'a {
+    let idx = whole_second_indices(cfg);
+    move |tp: &TruePositive| {
+        let d = &frames[tp.frame].dets[tp.det];
+        let (_, wp) = d.modes.first()?;
+        let xy: Vec<[f64; 2]> = wp.iter().map(|w| [w[0], w[1]]).collect();
+        Some(eq2_points(&d.bbox, &xy, &idx))
+    }
+}
+
+/// Multi-hypothesis figures at one operating point.
+#[derive(Debug, Clone, Default)]
+pub struct MultiModal {
+    /// Modes per detection.
+    pub modes: usize,
+    /// (k, mean minADE_k, pairs).
+    pub min_ade: Vec<(usize, f64, usize)>,
+    /// Share of waypoint errors within one scale along the reference x and y axes.
+    pub calibration: [f64; 2],
+    /// Waypoint-axis samples behind `calibration`.
+    pub calibration_samples: usize,
+}
+
+/// minADE_k (k in `ks`) and calibration over the TPs at `threshold`.
+pub fn multi_modal(frames: &[FrameRecord], cfg: &Config, tps: &[TruePositive], threshold: Option<f64>, ks: &[usize]) -> MultiModal {
+    let idx = whole_second_indices(cfg);
+    let chosen: Vec<&TruePositive> = tps.iter().filter(|t| threshold.is_none_or(|th| t.score >= th)).collect();
+    let modes = chosen.first().map(|t| frames[t.frame].dets[t.det].modes.len()).unwrap_or(0);
+    let min_ade = ks
+        .iter()
+        .map(|&k| {
+            let v: Vec<f64> = chosen
+                .iter()
+                .filter_map(|tp| {
+                    let d = &frames[tp.frame].dets[tp.det];
+                    let gt = &frames[tp.frame].gts[tp.gt];
+                    let ms: Vec<Vec<[f64; 2]>> = d.modes.iter().map(|(_, wp)| eq2_points(&d.bbox, &wp.iter().map(|w| [w[0], w[1]]).collect::<Vec<_>>(), &idx)).collect();
+                    min_ade(&ms, &eq2_truth(gt, &idx), k)
+                })
+                .collect();
+            (k, if v.is_empty() { f64::NAN } else { v.iter().sum::<f64>() / v.len() as f64 }, v.len())
+        })
+        .collect();
+    let (mut ex, mut ey) = (Vec::new(), Vec::new());
+    for tp in &chosen {
+        let d = &frames[tp.frame].dets[tp.det];
+        let gt = &frames[tp.frame].gts[tp.gt];
+        let Some((_, wp)) = d.modes.first() else { continue };
+        for (w, t) in wp.iter().zip(&gt.future) {
+            if let Some(t) = t {
+                ex.push((w[0] - t[0], w[2]));
+                ey.push((w[1] - t[1], w[3]));
+            }
+        }
+    }
+    let n = ex.len();
+    let share = |v: &[(f64, f64)]| if n > 0 { within_one_scale(v) as f64 / n as f64 } else { f64::NAN };
+    MultiModal { modes, min_ade, calibration: [share(&ex), share(&ey)], calibration_samples: n }
+}
+
+/// Everything reported for one model.
+#[derive(Debug, Clone, Default)]
+pub struct ModelReport {
+    /// Label in the tables.
+    pub label: String,
+    /// Radar on.
+    pub radar: bool,
+    /// Frames and ground-truth vehicles.
+    pub frames: usize,
+    /// See `frames`.
+    pub ground_truth: usize,
+    /// AP at IoU 0.5 and 0.7.
+    pub ap: [f64; 2],
+    /// Trajectories at 60 % and 80 % recall.
+    pub recall_points: Vec<RecallPoint>,
+    /// The classical baseline on this model's detections, at the same recall points.
+    pub baseline: Vec<RecallPoint>,
+    /// Multi-hypothesis figures at 80 % recall.
+    pub multi: MultiModal,
+}
+
+/// The recalls of the trajectory tables.
+pub const RECALLS: [f64; 2] = [0.6, 0.8];
+/// The k of minADE_k.
+pub const MIN_ADE_K: [usize; 5] = [1, 3, 5, 10, 15];
+
+/// Computes the report of one model from its records (the classical baseline tracks the same
+/// detections).
+pub fn report(label: &str, cfg: &Config, frames: &[FrameRecord]) -> ModelReport {
+    let (s50, tps, ngt) = match_all(frames, 0.5);
+    let (s70, _, _) = match_all(frames, 0.7);
+    let own = model_prediction(frames, cfg);
+    let recall_points: Vec<RecallPoint> = RECALLS.iter().map(|&r| at_recall(frames, cfg, &s50, &tps, ngt, r, &own)).collect();
+    let baseline = recall_points
+        .iter()
+        .map(|rp| {
+            let tracked = super::baseline::track(frames, cfg, rp.threshold.unwrap_or(0.0));
+            let predict = |tp: &TruePositive| tracked.get(&(tp.frame, tp.det)).cloned();
+            at_recall(frames, cfg, &s50, &tps, ngt, rp.recall, &predict)
+        })
+        .collect();
+    let multi = multi_modal(frames, cfg, &tps, recall_points.last().and_then(|r| r.threshold), &MIN_ADE_K);
+    ModelReport {
+        label: label.to_string(),
+        radar: cfg.radar.enabled,
+        frames: frames.len(),
+        ground_truth: ngt,
+        ap: [average_precision(s50, ngt), average_precision(s70, ngt)],
+        recall_points,
+        baseline,
+        multi,
+    }
+}
+
+/// The nominal calibration share, for the tables.
+pub const NOMINAL_CALIBRATION: f64 = LAPLACE_WITHIN_ONE_SCALE;
