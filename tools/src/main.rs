@@ -409,7 +409,7 @@ fn main() {
                     let path = dir.join(format!("breakdown_{}.png", a.name));
                     pl::draw(a, &bins, &path).unwrap_or_else(|e| fail(e));
                     for b in &bins {
-                        md.push_str(&format!("| {} | {} | {:.2} ({}) | {:.2} ({}) | {} |\n", a.name, b.label, b.radar.0, b.radar.1, b.no_radar.0, b.no_radar.1, tables::relative(b.radar.0, b.no_radar.0)));
+                        md.push_str(&format!("| {} | {} | {} ({}) | {} ({}) | {} |\n", a.name, b.label, tables::metres(b.radar.0), b.radar.1, tables::metres(b.no_radar.0), b.no_radar.1, tables::relative(b.radar.0, b.no_radar.0)));
                     }
                     eprintln!("wrote {}", path.display());
                 }

@@ -4,7 +4,7 @@
 //! are then computed from the records:
 //!
 //! - detection: greedy matching by score at rotated IoU ≥ 0.5 (and 0.7), AP with all-point
-//!   interpolation ([`super::metrics::average_precision`]);
+//!   interpolation ([`super::metrics::average_precision`]), over detections down to score 0.02;
 //! - trajectories at a fixed recall (60 %, 80 %): the score threshold that first reaches the
 //!   recall at IoU 0.5; over its true positives whose truth is labelled to 3 s, ADE over
 //!   t = 0, 1, 2, 3 s and FDE at 3 s (eq. 2) of the most probable mode (t = 0 is the detected box
@@ -14,7 +14,7 @@
 //!   waypoints) within one predicted Laplace scale, against the nominal 63.2 %.
 
 use liranet::Config;
-use liranet::decode::BevBox;
+use liranet::decode::{BevBox, DecodeConfig};
 use liranet::pipeline::Pipeline;
 
 use super::metrics::{LAPLACE_WITHIN_ONE_SCALE, ade_fde, average_precision, match_frame, min_ade, threshold_for_recall, within_one_scale};
@@ -65,6 +65,10 @@ pub struct FrameRecord {
     pub dets: Vec<DetRecord>,
 }
 
+/// Detections down to this score are kept for evaluation (the runtime default is 0.1), so the
+/// precision–recall curve reaches as far as the model's ranking allows.
+pub const EVAL_SCORE_THRESHOLD: f64 = 0.02;
+
 /// Replays `model` (with the runtime config it was trained for) over `seeds`.
 pub fn collect(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f64, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrameRecord>, String> {
     let mut frames = Vec::new();
@@ -73,6 +77,7 @@ pub fn collect(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f6
         let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
         let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
         p.load_model(model).map_err(|e| e.to_string())?;
+        p.set_decode_config(DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() });
         let first = scene.labels[0].t_us;
         let mut err = None;
         scene
@@ -348,3 +353,90 @@ pub fn report(label: &str, cfg: &Config, frames: &[FrameRecord]) -> ModelReport 
 
 /// The nominal calibration share, for the tables.
 pub const NOMINAL_CALIBRATION: f64 = LAPLACE_WITHIN_ONE_SCALE;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Frames of one scene at 10 Hz with a vehicle driving +x at 10 m/s from x = 5 (reference frame =
+    /// world, ego at the origin) and a parked one; detections are `dets(frame)`.
+    fn frames(n: usize, dets: impl Fn(usize, &[GtRecord]) -> Vec<DetRecord>) -> Vec<FrameRecord> {
+        let id = liranet::geometry::pose_to_col_major(&liranet::geometry::pose_xy_yaw(0.0, 0.0, 0.0));
+        (0..n)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                let x0 = 5.0 + 10.0 * t;
+                let moving = GtRecord {
+                    bbox: BevBox { x: x0, y: 2.0, yaw: 0.0, length: 4.0, width: 2.0 },
+                    future: (1..=6).map(|s| Some([x0 + 10.0 * 0.5 * s as f64, 2.0])).collect(),
+                    speed: 10.0,
+                    accel: 0.0,
+                    moving: true,
+                    lidar_points: 50,
+                    distance: x0.hypot(2.0),
+                };
+                let parked = GtRecord { bbox: BevBox { x: -10.0, y: -5.0, yaw: 0.5, length: 4.5, width: 1.9 }, future: vec![Some([-10.0, -5.0]); 6], speed: 0.0, moving: false, distance: 125f64.sqrt(), ..moving.clone() };
+                let gts = vec![moving, parked];
+                let dets = dets(k, &gts);
+                FrameRecord { seed: 1, t_us: (t * 1e6) as i64, ego: FrameLabels { t_us: (t * 1e6) as i64, ego_pose: id, objects: Vec::new() }, gts, dets }
+            })
+            .collect()
+    }
+
+    fn perfect(gts: &[GtRecord]) -> Vec<DetRecord> {
+        gts.iter().map(|g| DetRecord { bbox: g.bbox, score: 0.9, modes: vec![(1.0, g.future.iter().map(|f| { let f = f.unwrap(); [f[0], f[1], 0.5, 0.5] }).collect())] }).collect()
+    }
+
+    #[test]
+    fn perfect_predictions_give_zero_errors_and_full_ap() {
+        let cfg = Config::compact();
+        let f = frames(20, |_, g| perfect(g));
+        let r = report("perfect", &cfg, &f);
+        assert_eq!((r.frames, r.ground_truth), (20, 40));
+        assert!((r.ap[0] - 1.0).abs() < 1e-12 && (r.ap[1] - 1.0).abs() < 1e-12);
+        for p in &r.recall_points {
+            assert_eq!(p.threshold, Some(0.9));
+            assert_eq!((p.all.n, p.moving.n), (40, 20));
+            assert!(p.all.ade.abs() < 1e-12 && p.all.fde.abs() < 1e-12 && p.moving.fde.abs() < 1e-12);
+        }
+        assert!(r.multi.min_ade.iter().all(|m| m.1.abs() < 1e-12));
+        // Zero error is within any positive scale.
+        assert_eq!(r.multi.calibration, [1.0, 1.0]);
+        // The Kalman baseline converges on the 10 m/s vehicle: its 3 s error over the last frames
+        // is small, and the parked one is predicted in place.
+        let b = &r.baseline[1];
+        let late: Vec<f64> = b.pairs.iter().filter(|p| p.0.frame >= 15 && p.0.gt == 0).map(|p| p.2).collect();
+        assert!(!late.is_empty() && late.iter().all(|&e| e < 1.0), "{late:?}");
+        assert!(b.pairs.iter().filter(|p| p.0.gt == 1).all(|p| p.2 < 1e-9));
+    }
+
+    #[test]
+    fn a_constant_offset_gives_the_known_errors_and_recall_picks_the_threshold() {
+        let cfg = Config::compact();
+        // Trajectories (not boxes) shifted by (3, 4) m: errors 0 at t = 0 and 5 m at 1, 2, 3 s →
+        // ADE 15 / 4 = 3.75, FDE 5. The parked car is detected with score 0.3 only in even frames.
+        let f = frames(10, |k, g| {
+            let mut d = perfect(g);
+            for m in &mut d[0].modes {
+                for w in &mut m.1 {
+                    w[0] += 3.0;
+                    w[1] += 4.0;
+                }
+            }
+            d[1].score = 0.3;
+            if k % 2 == 1 {
+                d.pop();
+            }
+            d
+        });
+        let r = report("offset", &cfg, &f);
+        // 20 vehicles; the moving one (10 TPs at 0.9) reaches 50 %; 60 % needs 12 TPs → 0.3.
+        let p60 = &r.recall_points[0];
+        assert_eq!(p60.threshold, Some(0.3));
+        assert!((p60.moving.ade - 3.75).abs() < 1e-9 && (p60.moving.fde - 5.0).abs() < 1e-9);
+        // 80 % (16 TPs) is never reached: 15 TPs in all → every detection is used.
+        assert_eq!(r.recall_points[1].threshold, None);
+        assert_eq!(r.recall_points[1].all.n, 15);
+        assert!((r.ap[0] - 0.75).abs() < 1e-12, "AP {}", r.ap[0]);
+    }
+}

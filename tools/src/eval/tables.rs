@@ -3,9 +3,12 @@
 
 use super::protocol::{ModelReport, NOMINAL_CALIBRATION, RecallPoint};
 
-fn f(v: f64) -> String {
+/// A distance in metres with two decimals, "—" when undefined.
+pub fn metres(v: f64) -> String {
     if v.is_finite() { format!("{v:.2}") } else { "—".into() }
 }
+
+use metres as f;
 
 fn point_cells(p: &RecallPoint) -> String {
     let thr = p.threshold.map(|t| format!("{t:.2}")).unwrap_or_else(|| "not reached".into());
