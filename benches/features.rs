@@ -109,5 +109,11 @@ fn bench_inputs(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_voxelize, bench_radar_graph, bench_map, bench_inputs);
+// No HTML plots: the workspace's plotters has its ab_glyph font backend on (for the eval plots),
+// which has no font registered in a bench process.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench_voxelize, bench_radar_graph, bench_map, bench_inputs
+}
 criterion_main!(benches);

@@ -38,6 +38,12 @@ echo "== a simulated scene replayed from disk through the C ABI"
 "$BUILD/examples/demo_c" --scene "$BUILD/scene" "" models/liranet-compact.safetensors | tail -n 3
 ./target/release/liranet render --scene "$BUILD/scene" --frame 60 --out "$BUILD/scene/frame60.png"
 
+echo "== the evaluation protocol and the ablation plan, end to end on a short held-out scene"
+./target/release/liranet eval --model models/liranet-compact.safetensors=radar --model models/liranet-compact-radar-off.safetensors=no-radar \
+  --seeds 9000 --seconds 4 --plots "$BUILD/eval" --out "$BUILD/eval/report.md" > /dev/null
+test -s "$BUILD/eval/breakdown_acceleration.png" && grep -q "AP@0.5" "$BUILD/eval/report.md"
+./target/release/liranet ablate --dry-run --only default,hist_0 | tail -n 1
+
 echo "== pkg-config consumer"
 PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" cc -std=c99 examples_c/demo.c -o "$BUILD/examples/demo_pkgconfig" \
   $(PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" pkg-config --cflags --libs liranet) -lm -Wl,-rpath,"$PREFIX/lib"
