@@ -90,6 +90,9 @@ enum Cmd {
         /// Steps between checkpoints.
         #[arg(long, default_value_t = 50)]
         checkpoint_every: usize,
+        /// Training device: cpu (flex, deterministic given the seed), gpu (wgpu) or auto.
+        #[arg(long, default_value = "cpu")]
+        device: String,
         /// Trajectory formulation: single, mtp or multipath.
         #[arg(long, value_enum, default_value = "single")]
         trajectory: Formulation,
@@ -317,8 +320,9 @@ fn main() {
                 }
             }
         }
-        Cmd::Train { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, out } => {
+        Cmd::Train { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, out } => {
             let mut cfg = load_config(&config);
+            cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
             if radar_off {
                 cfg.radar.enabled = false;
             }
@@ -435,7 +439,7 @@ fn main() {
             println!("| variant | what | radar sweeps / history | K | d (cells) | radar grid |\n|---|---|---|---|---|---|");
             for v in &variants {
                 let r = &v.config.radar;
-                println!("| {} | {} | {} / {} s | {} | {} | {} × lidar |", v.name, v.what, r.sweeps, r.history_s, r.neighbors, r.max_distance_cells.map(|d| d.to_string()).unwrap_or("∞".into()), r.grid_ratio);
+                println!("| {} | {} | {} / {} s | {} | {} | {} × lidar |", v.name, v.what, r.sweeps, (r.history_s * 1000.0).round() / 1000.0, r.neighbors, r.max_distance_cells.map(|d| d.to_string()).unwrap_or("∞".into()), r.grid_ratio);
             }
             let per_step = ablation::seconds_per_step(&variants[0].config).unwrap_or_else(|e| fail(e));
             let per_eval = 2.5 * seeds.len() as f64 * seconds / 20.0 * 10.0;

@@ -109,7 +109,8 @@ pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossP
     let ckpt = out.join("checkpoint.safetensors");
     let state_path = out.join("state.json");
     let cfg = &recipe.config;
-    let device = Device::flex().autodiff();
+    // The config's device: flex on the CPU (deterministic given the seed), or wgpu.
+    let device = liranet::model::device::device_for(cfg.device).map_err(|e| e.to_string())?.autodiff();
     device.seed(recipe.seed);
     if (recipe.trajectory == TrajectoryFormulation::Single) != (recipe.modes == 1) || recipe.modes == 0 {
         return Err(format!("{:?} with {} modes: single takes exactly one mode, MTP and MultiPath more", recipe.trajectory, recipe.modes));
