@@ -15,7 +15,7 @@
 
 use liranet::Config;
 use liranet::decode::{BevBox, DecodeConfig};
-use liranet::pipeline::Pipeline;
+use liranet::pipeline::{Pipeline, RunOutput};
 
 use super::metrics::{LAPLACE_WITHIN_ONE_SCALE, ade_fde, average_precision, match_frame, min_ade, threshold_for_recall, within_one_scale};
 use crate::sim::scene::{FrameLabels, Scene, SceneConfig};
@@ -69,64 +69,71 @@ pub struct FrameRecord {
 /// precision–recall curve reaches as far as the model's ranking allows.
 pub const EVAL_SCORE_THRESHOLD: f64 = 0.02;
 
+/// Replays `model` over `scene` through a runtime pipeline (map, then every event in order) and
+/// calls `on_frame` with the labels and the run output of each 10 Hz frame (every second lidar
+/// sweep) after the history warm-up; `decode` replaces the default decoding settings.
+pub fn replay_frames(cfg: &Config, model: &std::path::Path, scene: &Scene, decode: Option<DecodeConfig>, on_frame: &mut dyn FnMut(&FrameLabels, RunOutput)) -> Result<(), String> {
+    let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
+    p.load_model(model).map_err(|e| e.to_string())?;
+    if let Some(d) = decode {
+        p.set_decode_config(d);
+    }
+    let first = scene.labels[0].t_us;
+    let warmup = (cfg.history_window_s() * 1e6) as i64;
+    let mut err = None;
+    scene
+        .replay(&p, |i, l| {
+            if err.is_some() || i % 2 != 0 || l.t_us - first < warmup {
+                return;
+            }
+            match p.run(l.t_us) {
+                Ok(out) => on_frame(l, out),
+                Err(e) => err = Some(e.to_string()),
+            }
+        })
+        .map_err(|e| e.to_string())?;
+    err.map_or(Ok(()), Err)
+}
+
 /// Replays `model` (with the runtime config it was trained for) over `seeds`.
 pub fn collect(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f64, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrameRecord>, String> {
     let mut frames = Vec::new();
     let steps = cfg.waypoints();
     for (si, &seed) in seeds.iter().enumerate() {
         let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
-        let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
-        p.load_model(model).map_err(|e| e.to_string())?;
-        p.set_decode_config(DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() });
-        let first = scene.labels[0].t_us;
-        let mut err = None;
-        scene
-            .replay(&p, |i, l| {
-                if err.is_some() || i % 2 != 0 || l.t_us - first < (cfg.history_window_s() * 1e6) as i64 {
-                    return;
-                }
-                let out = match p.run(l.t_us) {
-                    Ok(o) => o,
-                    Err(e) => {
-                        err = Some(e.to_string());
-                        return;
+        let decode = DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() };
+        replay_frames(cfg, model, &scene, Some(decode), &mut |l, out| {
+            let ego_yaw = l.ego_yaw();
+            let gts = l
+                .objects
+                .iter()
+                .filter_map(|o| {
+                    let c = l.world_to_ego([o.x, o.y]);
+                    if o.lidar_points == 0 || c[0] < cfg.lidar.x_min || c[0] >= cfg.lidar.x_max || c[1] < cfg.lidar.y_min || c[1] >= cfg.lidar.y_max {
+                        return None;
                     }
-                };
-                let ego_yaw = l.ego_yaw();
-                let gts = l
-                    .objects
-                    .iter()
-                    .filter_map(|o| {
-                        let c = l.world_to_ego([o.x, o.y]);
-                        if o.lidar_points == 0 || c[0] < cfg.lidar.x_min || c[0] >= cfg.lidar.x_max || c[1] < cfg.lidar.y_min || c[1] >= cfg.lidar.y_max {
-                            return None;
-                        }
-                        Some(GtRecord {
-                            bbox: BevBox { x: c[0], y: c[1], yaw: o.yaw - ego_yaw, length: o.length, width: o.width },
-                            future: (0..steps).map(|k| o.future.get(k).copied().flatten().map(|f| l.world_to_ego(f))).collect(),
-                            speed: o.speed,
-                            accel: o.accel,
-                            moving: o.moving,
-                            lidar_points: o.lidar_points,
-                            distance: c[0].hypot(c[1]),
-                        })
+                    Some(GtRecord {
+                        bbox: BevBox { x: c[0], y: c[1], yaw: o.yaw - ego_yaw, length: o.length, width: o.width },
+                        future: (0..steps).map(|k| o.future.get(k).copied().flatten().map(|f| l.world_to_ego(f))).collect(),
+                        speed: o.speed,
+                        accel: o.accel,
+                        moving: o.moving,
+                        lidar_points: o.lidar_points,
+                        distance: c[0].hypot(c[1]),
                     })
-                    .collect();
-                let dets = out
-                    .detections
-                    .iter()
-                    .map(|d| DetRecord {
-                        bbox: d.bbox,
-                        score: d.score,
-                        modes: d.modes.iter().map(|m| (m.probability, m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect())).collect(),
-                    })
-                    .collect();
-                frames.push(FrameRecord { seed, t_us: l.t_us, ego: FrameLabels { t_us: l.t_us, ego_pose: l.ego_pose, objects: Vec::new() }, gts, dets });
-            })
-            .map_err(|e| e.to_string())?;
-        if let Some(e) = err {
-            return Err(e);
-        }
+                })
+                .collect();
+            let dets = out
+                .detections
+                .iter()
+                .map(|d| DetRecord {
+                    bbox: d.bbox,
+                    score: d.score,
+                    modes: d.modes.iter().map(|m| (m.probability, m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect())).collect(),
+                })
+                .collect();
+            frames.push(FrameRecord { seed, t_us: l.t_us, ego: FrameLabels { t_us: l.t_us, ego_pose: l.ego_pose, objects: Vec::new() }, gts, dets });
+        })?;
         progress(si + 1);
     }
     Ok(frames)

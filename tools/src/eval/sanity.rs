@@ -5,7 +5,6 @@
 
 use liranet::Config;
 use liranet::decode::BevBox;
-use liranet::pipeline::Pipeline;
 
 use super::metrics::{average_precision, match_frame};
 use crate::sim::scene::{Scene, SceneConfig};
@@ -45,24 +44,10 @@ pub fn evaluate(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f
     let steps = cfg.waypoints();
     for (si, &seed) in seeds.iter().enumerate() {
         let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
-        let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
-        p.load_model(model).map_err(|e| e.to_string())?;
-        let first = scene.labels[0].t_us;
         // Tracks for the constant-velocity baseline: per previous detection its world position
         // history (time, position), extended by nearest-neighbour association run to run.
         let mut prev: Option<(Vec<[f64; 2]>, Vec<Vec<(i64, [f64; 2])>>)> = None;
-        let mut err = None;
-        scene.replay(&p, |i, l| {
-            if err.is_some() || i % 2 != 0 || l.t_us - first < (cfg.history_window_s() * 1e6) as i64 {
-                return;
-            }
-            let out = match p.run(l.t_us) {
-                Ok(o) => o,
-                Err(e) => {
-                    err = Some(e.to_string());
-                    return;
-                }
-            };
+        super::protocol::replay_frames(cfg, model, &scene, None, &mut |l, out| {
             frames += 1;
             // Ground truth in the reference frame, inside the grid, ≥ 1 lidar point.
             let mut gts = Vec::new();
@@ -128,11 +113,7 @@ pub fn evaluate(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f
                 }
             }
             prev = Some((world, tracks));
-        })
-        .map_err(|e| e.to_string())?;
-        if let Some(e) = err {
-            return Err(e);
-        }
+        })?;
         progress(si + 1);
     }
     let avg = |s: f64, k: usize| if k > 0 { s / k as f64 } else { f64::NAN };
