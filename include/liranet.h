@@ -376,6 +376,11 @@ extern "C" {
 //   only; `liranet_run` then answers `LIRANET_STATUS_NO_MODEL`).
 // - `out_ctx`: receives the new handle; set to NULL on failure.
 //
+// The network runs on the config's `device`: `"cpu"` (default), `"gpu"` (wgpu's default
+// adapter; `LIRANET_STATUS_DEVICE_UNAVAILABLE` when there is none) or `"auto"` (a hardware GPU
+// when present, else the CPU). A weights file that does not match the config answers
+// `LIRANET_STATUS_WEIGHTS` with what differs.
+//
 // On failure the message is available from `liranet_last_error()`.
 enum liranet_status liranet_context_create(const char *config_json, const char *weights_path, struct liranet_context **out_ctx);
 

@@ -61,6 +61,11 @@ pub(crate) fn lookup(handle: *const liranet_context, what: &str) -> Result<Arc<C
 ///   only; `liranet_run` then answers `LIRANET_STATUS_NO_MODEL`).
 /// - `out_ctx`: receives the new handle; set to NULL on failure.
 ///
+/// The network runs on the config's `device`: `"cpu"` (default), `"gpu"` (wgpu's default
+/// adapter; `LIRANET_STATUS_DEVICE_UNAVAILABLE` when there is none) or `"auto"` (a hardware GPU
+/// when present, else the CPU). A weights file that does not match the config answers
+/// `LIRANET_STATUS_WEIGHTS` with what differs.
+///
 /// On failure the message is available from `liranet_last_error()`.
 #[unsafe(no_mangle)]
 pub extern "C" fn liranet_context_create(

@@ -1,4 +1,5 @@
-//! liranet tools: the scene simulator and the BEV renderer (training and evaluation to come).
+//! liranet tools: the scene simulator, training (single, MTP, MultiPath), the paper's evaluation
+//! protocol and its ablations, and the BEV renderer.
 //! Beside the runtime crate, which never imports this one.
 
 pub mod eval;
