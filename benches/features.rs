@@ -109,11 +109,5 @@ fn bench_inputs(c: &mut Criterion) {
     });
 }
 
-// No HTML plots: the workspace's plotters has its ab_glyph font backend on (for the eval plots),
-// which has no font registered in a bench process.
-criterion_group! {
-    name = benches;
-    config = Criterion::default().without_plots();
-    targets = bench_voxelize, bench_radar_graph, bench_map, bench_inputs
-}
+criterion_group!(benches, bench_voxelize, bench_radar_graph, bench_map, bench_inputs);
 criterion_main!(benches);

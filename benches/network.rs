@@ -51,11 +51,5 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-// No HTML plots: the workspace's plotters has its ab_glyph font backend on (for the eval plots),
-// which has no font registered in a bench process.
-criterion_group! {
-    name = benches;
-    config = Criterion::default().without_plots();
-    targets = bench
-}
+criterion_group!(benches, bench);
 criterion_main!(benches);

@@ -71,6 +71,13 @@ impl RadarSlots {
         self.feats[sweep].extend(features.iter().zip(RADAR_FEATURE_SCALE).map(|(v, s)| v * s));
     }
 
+    /// Adds slot `slot` of frame `b`, a flat index into the graph's `[M, Hr, Wr, K]` layout with
+    /// `k` neighbours per cell, with its unscaled edge features.
+    pub fn push_flat(&mut self, b: usize, slot: usize, k: usize, features: &[f32]) {
+        let cells = self.height * self.width;
+        self.push(b, slot / (cells * k), (slot / k) % cells, features);
+    }
+
     /// Slots added so far.
     pub fn slots(&self) -> usize {
         self.cell.iter().map(Vec::len).sum()
@@ -123,8 +130,7 @@ pub fn batch(inputs: &[&BevInputs], device: &Device) -> ModelInputs {
         for (bi, i) in inputs.iter().enumerate() {
             for (slot, &j) in i.radar.index.data.iter().enumerate() {
                 if j >= 0 {
-                    let (sweep, cell) = (slot / (hr * wr * k), (slot / k) % (hr * wr));
-                    slots.push(bi, sweep, cell, &i.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
+                    slots.push_flat(bi, slot, k, &i.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
                 }
             }
         }

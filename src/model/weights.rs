@@ -72,20 +72,12 @@ pub fn load(path: &std::path::Path, cfg: &RuntimeConfig, device: &Device) -> Res
 
 /// As [`load`], from bytes; `what` names the source in messages.
 pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Device) -> Result<(LiRaNet, LiRaNetConfig)> {
-    let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes).map_err(|e| Error::Weights(format!("{what}: not a safetensors file: {e}")))?;
-    let md = meta.metadata().clone().unwrap_or_default();
-    let get = |k: &str| md.get(k).ok_or_else(|| Error::Weights(format!("{what}: metadata lacks {k} (not a liranet weights file?)")));
-    let ver = get("liranet.format_version")?;
-    if ver.parse::<u32>().ok() != Some(WEIGHTS_FORMAT_VERSION) {
-        return Err(Error::Weights(format!("{what}: weights format version {ver}, this library reads {WEIGHTS_FORMAT_VERSION}")));
-    }
-    let trained: RuntimeConfig = serde_json::from_str(get("liranet.config")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.config metadata: {e}")))?;
+    let (trained, net_cfg) = configs_of(&bytes, what)?;
     let mut diffs = Vec::new();
     differences(&model_relevant(&trained), &model_relevant(cfg), "", &mut diffs);
     if !diffs.is_empty() {
         return Err(Error::Weights(format!("{what}: trained for another config: {}", diffs.join("; "))));
     }
-    let net_cfg: LiRaNetConfig = serde_json::from_str(get("liranet.network")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.network metadata: {e}")))?;
     let want = LiRaNetConfig::for_runtime(cfg);
     if (net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints) != (want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints) {
         return Err(Error::Weights(format!(
@@ -107,17 +99,25 @@ pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Devi
     Ok((net, net_cfg))
 }
 
-/// What a weights file was trained for: its runtime config and network config (from the
-/// metadata only; no tensor is read).
-pub fn read_configs(path: &std::path::Path) -> Result<(RuntimeConfig, LiRaNetConfig)> {
-    let what = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| Error::Weights(format!("cannot read weights file {what}: {e}")))?;
-    let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes).map_err(|e| Error::Weights(format!("{what}: not a safetensors file: {e}")))?;
+/// The format version, runtime config and network config in a weights file's metadata.
+fn configs_of(bytes: &[u8], what: &str) -> Result<(RuntimeConfig, LiRaNetConfig)> {
+    let (_, meta) = safetensors::SafeTensors::read_metadata(bytes).map_err(|e| Error::Weights(format!("{what}: not a safetensors file: {e}")))?;
     let md = meta.metadata().clone().unwrap_or_default();
     let get = |k: &str| md.get(k).ok_or_else(|| Error::Weights(format!("{what}: metadata lacks {k} (not a liranet weights file?)")));
+    let ver = get("liranet.format_version")?;
+    if ver.parse::<u32>().ok() != Some(WEIGHTS_FORMAT_VERSION) {
+        return Err(Error::Weights(format!("{what}: weights format version {ver}, this library reads {WEIGHTS_FORMAT_VERSION}")));
+    }
     let cfg: RuntimeConfig = serde_json::from_str(get("liranet.config")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.config metadata: {e}")))?;
     let net: LiRaNetConfig = serde_json::from_str(get("liranet.network")?).map_err(|e| Error::Weights(format!("{what}: bad liranet.network metadata: {e}")))?;
     Ok((cfg, net))
+}
+
+/// What a weights file was trained for: its runtime config and network config (from the
+/// metadata only; no tensor is read).
+pub fn read_configs(path: &std::path::Path) -> Result<(RuntimeConfig, LiRaNetConfig)> {
+    let bytes = std::fs::read(path).map_err(|e| Error::Weights(format!("cannot read weights file {}: {e}", path.display())))?;
+    configs_of(&bytes, &path.display().to_string())
 }
 
 #[cfg(test)]

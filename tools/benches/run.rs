@@ -108,11 +108,5 @@ fn bench(c: &mut Criterion) {
     println!("liranet_run_compact: radar on / off p50 ratio {:.3}", summary[0] / summary[1]);
 }
 
-// No HTML plots: the workspace's plotters has its ab_glyph font backend on (for the eval plots),
-// which has no font registered in a bench process.
-criterion_group! {
-    name = benches;
-    config = Criterion::default().without_plots();
-    targets = bench
-}
+criterion_group!(benches, bench);
 criterion_main!(benches);

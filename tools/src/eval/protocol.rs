@@ -17,7 +17,7 @@ use liranet::Config;
 use liranet::decode::{BevBox, DecodeConfig};
 use liranet::pipeline::{Pipeline, RunOutput};
 
-use super::metrics::{LAPLACE_WITHIN_ONE_SCALE, ade_fde, average_precision, match_frame, min_ade, threshold_for_recall, within_one_scale};
+use super::metrics::{ade_fde, average_precision, match_frame, min_ade, threshold_for_recall, within_one_scale};
 use crate::sim::scene::{FrameLabels, Scene, SceneConfig};
 
 /// A ground-truth vehicle of one frame, in the frame's reference (ego) frame.
@@ -95,34 +95,38 @@ pub fn replay_frames(cfg: &Config, model: &std::path::Path, scene: &Scene, decod
     err.map_or(Ok(()), Err)
 }
 
+/// The evaluated ground truth of a frame: labelled vehicles with ≥ 1 lidar point whose centre
+/// lies inside the lidar grid, in the frame's reference frame.
+pub fn ground_truth(cfg: &Config, l: &FrameLabels) -> Vec<GtRecord> {
+    let ego_yaw = l.ego_yaw();
+    l.objects
+        .iter()
+        .filter_map(|o| {
+            let c = l.world_to_ego([o.x, o.y]);
+            if o.lidar_points == 0 || c[0] < cfg.lidar.x_min || c[0] >= cfg.lidar.x_max || c[1] < cfg.lidar.y_min || c[1] >= cfg.lidar.y_max {
+                return None;
+            }
+            Some(GtRecord {
+                bbox: BevBox { x: c[0], y: c[1], yaw: o.yaw - ego_yaw, length: o.length, width: o.width },
+                future: (0..cfg.waypoints()).map(|k| o.future.get(k).copied().flatten().map(|f| l.world_to_ego(f))).collect(),
+                speed: o.speed,
+                accel: o.accel,
+                moving: o.moving,
+                lidar_points: o.lidar_points,
+                distance: c[0].hypot(c[1]),
+            })
+        })
+        .collect()
+}
+
 /// Replays `model` (with the runtime config it was trained for) over `seeds`.
 pub fn collect(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f64, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrameRecord>, String> {
     let mut frames = Vec::new();
-    let steps = cfg.waypoints();
     for (si, &seed) in seeds.iter().enumerate() {
         let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
         let decode = DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() };
         replay_frames(cfg, model, &scene, Some(decode), &mut |l, out| {
-            let ego_yaw = l.ego_yaw();
-            let gts = l
-                .objects
-                .iter()
-                .filter_map(|o| {
-                    let c = l.world_to_ego([o.x, o.y]);
-                    if o.lidar_points == 0 || c[0] < cfg.lidar.x_min || c[0] >= cfg.lidar.x_max || c[1] < cfg.lidar.y_min || c[1] >= cfg.lidar.y_max {
-                        return None;
-                    }
-                    Some(GtRecord {
-                        bbox: BevBox { x: c[0], y: c[1], yaw: o.yaw - ego_yaw, length: o.length, width: o.width },
-                        future: (0..steps).map(|k| o.future.get(k).copied().flatten().map(|f| l.world_to_ego(f))).collect(),
-                        speed: o.speed,
-                        accel: o.accel,
-                        moving: o.moving,
-                        lidar_points: o.lidar_points,
-                        distance: c[0].hypot(c[1]),
-                    })
-                })
-                .collect();
+            let gts = ground_truth(cfg, l);
             let dets = out
                 .detections
                 .iter()
@@ -358,8 +362,6 @@ pub fn report(label: &str, cfg: &Config, frames: &[FrameRecord]) -> ModelReport 
     }
 }
 
-/// The nominal calibration share, for the tables.
-pub const NOMINAL_CALIBRATION: f64 = LAPLACE_WITHIN_ONE_SCALE;
 
 #[cfg(test)]
 mod tests {

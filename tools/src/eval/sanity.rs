@@ -7,6 +7,7 @@ use liranet::Config;
 use liranet::decode::BevBox;
 
 use super::metrics::{average_precision, match_frame};
+use super::protocol::ground_truth;
 use crate::sim::scene::{Scene, SceneConfig};
 
 /// Sanity metrics.
@@ -49,18 +50,10 @@ pub fn evaluate(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f
         let mut prev: Option<(Vec<[f64; 2]>, Vec<Vec<(i64, [f64; 2])>>)> = None;
         super::protocol::replay_frames(cfg, model, &scene, None, &mut |l, out| {
             frames += 1;
-            // Ground truth in the reference frame, inside the grid, ≥ 1 lidar point.
-            let mut gts = Vec::new();
-            let mut gt_future = Vec::new();
-            let ego_yaw = l.ego_yaw();
-            for o in &l.objects {
-                let c = l.world_to_ego([o.x, o.y]);
-                if o.lidar_points == 0 || c[0] < cfg.lidar.x_min || c[0] >= cfg.lidar.x_max || c[1] < cfg.lidar.y_min || c[1] >= cfg.lidar.y_max {
-                    continue;
-                }
-                gts.push(BevBox { x: c[0], y: c[1], yaw: o.yaw - ego_yaw, length: o.length, width: o.width });
-                gt_future.push((o.future.get(steps - 1).copied().flatten().map(|f| l.world_to_ego(f)), o.moving));
-            }
+            // Ground truth as the protocol defines it: its boxes, and its 3 s future with the moving flag.
+            let records = ground_truth(cfg, l);
+            let gts: Vec<BevBox> = records.iter().map(|g| g.bbox).collect();
+            let gt_future: Vec<(Option<[f64; 2]>, bool)> = records.iter().map(|g| (g.future.get(steps - 1).copied().flatten(), g.moving)).collect();
             ngt += gts.len();
             let dets: Vec<(BevBox, f64)> = out.detections.iter().map(|d| (d.bbox, d.score)).collect();
             let m50 = match_frame(&dets, &gts, 0.5);

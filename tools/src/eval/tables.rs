@@ -1,18 +1,17 @@
 //! Markdown tables in the layout of the paper: Table 1 (ADE/FDE at 60 % and 80 % recall, all
 //! and moving vehicles), the multi-hypothesis table (minADE_k, calibration), detection AP.
 
-use super::protocol::{ModelReport, NOMINAL_CALIBRATION, RecallPoint};
+use super::metrics::LAPLACE_WITHIN_ONE_SCALE;
+use super::protocol::{ModelReport, RecallPoint};
 
 /// A distance in metres with two decimals, "—" when undefined.
 pub fn metres(v: f64) -> String {
     if v.is_finite() { format!("{v:.2}") } else { "—".into() }
 }
 
-use metres as f;
-
 fn point_cells(p: &RecallPoint) -> String {
     let thr = p.threshold.map(|t| format!("{t:.2}")).unwrap_or_else(|| "not reached".into());
-    format!("{} | {} | {} | {} | {} / {} | {}", f(p.all.ade), f(p.all.fde), f(p.moving.ade), f(p.moving.fde), p.all.n, p.moving.n, thr)
+    format!("{} | {} | {} | {} | {} / {} | {}", metres(p.all.ade), metres(p.all.fde), metres(p.moving.ade), metres(p.moving.fde), p.all.n, p.moving.n, thr)
 }
 
 /// Table 1: one row per model, then the classical baseline on each model's detections.
@@ -37,7 +36,7 @@ pub fn multi_table(reports: &[ModelReport]) -> String {
     for k in &ks {
         s.push_str(&format!(" minADE_{k} |"));
     }
-    s.push_str(&format!(" within 1 σ, x | within 1 σ, y (nominal {:.1} %) |\n|---|---|", 100.0 * NOMINAL_CALIBRATION));
+    s.push_str(&format!(" within 1 σ, x | within 1 σ, y (nominal {:.1} %) |\n|---|---|", 100.0 * LAPLACE_WITHIN_ONE_SCALE));
     for _ in &ks {
         s.push_str("---|");
     }
@@ -45,7 +44,7 @@ pub fn multi_table(reports: &[ModelReport]) -> String {
     for r in reports {
         s.push_str(&format!("| {} | {} |", r.label, r.multi.modes));
         for (_, v, _) in &r.multi.min_ade {
-            s.push_str(&format!(" {} |", f(*v)));
+            s.push_str(&format!(" {} |", metres(*v)));
         }
         s.push_str(&format!(" {:.1} % | {:.1} % |\n", 100.0 * r.multi.calibration[0], 100.0 * r.multi.calibration[1]));
     }

@@ -83,8 +83,7 @@ pub fn expand(samples: &[&CompactSample], device: &Device) -> ModelInputs {
         let mut slots = RadarSlots::new(b, m, hr, wr);
         for (k, s) in samples.iter().enumerate() {
             for (&slot, f) in s.radar_slots.iter().zip(&s.radar_feats) {
-                let slot = slot as usize;
-                slots.push(k, slot / (hr * wr * kk), (slot / kk) % (hr * wr), f);
+                slots.push_flat(k, slot as usize, kk, f);
             }
         }
         slots.into_batch(device)
