@@ -38,6 +38,11 @@ echo "== a simulated scene replayed from disk through the C ABI"
 "$BUILD/examples/demo_c" --scene "$BUILD/scene" "" models/liranet-compact.safetensors | tail -n 3
 ./target/release/liranet render --scene "$BUILD/scene" --frame 60 --out "$BUILD/scene/frame60.png"
 
+echo "== the nuScenes reader against the official devkit (a venv with nuscenes-devkit from PyPI; LIRANET_SKIP_DEVKIT=1 skips)"
+if [ "${LIRANET_SKIP_DEVKIT:-0}" != 1 ]; then
+  bash scripts/nuscenes_devkit_check.sh "$BUILD/nuscenes-devkit-check" | tail -n 1
+fi
+
 echo "== the evaluation protocol and the ablation plan, end to end on a short held-out scene"
 ./target/release/liranet eval --model models/liranet-compact.safetensors=radar --model models/liranet-compact-radar-off.safetensors=no-radar \
   --seeds 9000 --seconds 4 --plots "$BUILD/eval" --out "$BUILD/eval/report.md" --diagnostics > /dev/null

@@ -255,7 +255,7 @@ impl Pipeline {
         let wp = to_vec(traj.waypoints)?;
         let logits = to_vec(traj.mode_logits)?;
         let t1 = Instant::now();
-        let detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s);
+        let detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s, model.net_cfg.scale_calibration.unwrap_or([1.0, 1.0]));
         let t2 = Instant::now();
         let info = inputs.info.timings;
         self.recycle(inputs);

@@ -18,6 +18,10 @@ pub struct Waypoint {
     pub sigma_x: f64,
     /// Along the reference y axis, m.
     pub sigma_y: f64,
+    /// Laplace scale along the actor's heading (the box's yaw), m.
+    pub sigma_u: f64,
+    /// Across the actor's heading (to its left), m.
+    pub sigma_v: f64,
 }
 
 /// One trajectory hypothesis.
@@ -97,8 +101,9 @@ pub fn decode_boxes(det: &[f32], h: usize, w: usize, x_min: f64, y_min: f64, res
 }
 
 /// Detections from boxes and the trajectory header's output for them: `waypoints [N, M, T, 4]`
-/// (actor frame: u, v, ln b_u, ln b_v) and `mode_logits [N, M]`.
-pub fn decode_trajectories(boxes: &[(BevBox, f64)], waypoints: &[f32], mode_logits: &[f32], modes: usize, steps: usize, step_s: f64) -> Vec<Detection> {
+/// (actor frame: u, v, ln b_u, ln b_v) and `mode_logits [N, M]`; the scales b_u, b_v are
+/// multiplied by `scale` (the network's calibration factors, `[1, 1]` uncalibrated).
+pub fn decode_trajectories(boxes: &[(BevBox, f64)], waypoints: &[f32], mode_logits: &[f32], modes: usize, steps: usize, step_s: f64, scale: [f64; 2]) -> Vec<Detection> {
     let n = boxes.len();
     assert_eq!(waypoints.len(), n * modes * steps * 4);
     assert_eq!(mode_logits.len(), n * modes);
@@ -116,13 +121,15 @@ pub fn decode_trajectories(boxes: &[(BevBox, f64)], waypoints: &[f32], mode_logi
                         .map(|k| {
                             let o = ((i * modes + m) * steps + k) * 4;
                             let (u, v) = (waypoints[o] as f64, waypoints[o + 1] as f64);
-                            let (bu, bv) = ((waypoints[o + 2] as f64).clamp(-5.0, 5.0).exp(), (waypoints[o + 3] as f64).clamp(-5.0, 5.0).exp());
+                            let (bu, bv) = (scale[0] * (waypoints[o + 2] as f64).clamp(-5.0, 5.0).exp(), scale[1] * (waypoints[o + 3] as f64).clamp(-5.0, 5.0).exp());
                             Waypoint {
                                 t: (k + 1) as f64 * step_s,
                                 x: b.x + c * u - s * v,
                                 y: b.y + s * u + c * v,
                                 sigma_x: ((c * bu).powi(2) + (s * bv).powi(2)).sqrt(),
                                 sigma_y: ((s * bu).powi(2) + (c * bv).powi(2)).sqrt(),
+                                sigma_u: bu,
+                                sigma_v: bv,
                             }
                         })
                         .collect();
@@ -169,12 +176,20 @@ mod tests {
         // frame; scales b_u = e^0 = 1, b_v = e^{ln 0.5} = 0.5 rotated by 90°: σx = 0.5, σy = 1.
         let (modes, steps) = (2, 1);
         let wp = [0.0f32, 0.0, 0.0, 0.0, 5.0, 1.0, 0.0, 0.5f32.ln()];
-        let d = decode_trajectories(&boxes, &wp, &[0.0, 3f32.ln()], modes, steps, 0.5);
+        let d = decode_trajectories(&boxes, &wp, &[0.0, 3f32.ln()], modes, steps, 0.5, [1.0, 1.0]);
         let m = &d[0].modes[0];
         assert!((m.probability - 0.75).abs() < 1e-6);
         let p = m.waypoints[0];
         assert!((p.x - 0.7).abs() < 1e-5 && (p.y - 5.4).abs() < 1e-5 && (p.t - 0.5).abs() < 1e-12, "{p:?}");
         assert!((p.sigma_x - 0.5).abs() < 1e-5 && (p.sigma_y - 1.0).abs() < 1e-5, "{p:?}");
+        assert!((p.sigma_u - 1.0).abs() < 1e-5 && (p.sigma_v - 0.5).abs() < 1e-5, "{p:?}");
         assert!((d[0].modes[1].probability - 0.25).abs() < 1e-6);
+        // Calibration factors (2, 3) scale b_u to 2 and b_v to 1.5; rotated by 90°: σx = 1.5,
+        // σy = 2; positions unchanged.
+        let c = decode_trajectories(&boxes, &wp, &[0.0, 3f32.ln()], modes, steps, 0.5, [2.0, 3.0]);
+        let q = c[0].modes[0].waypoints[0];
+        assert!((q.sigma_u - 2.0).abs() < 1e-5 && (q.sigma_v - 1.5).abs() < 1e-5, "{q:?}");
+        assert!((q.sigma_x - 1.5).abs() < 1e-5 && (q.sigma_y - 2.0).abs() < 1e-5, "{q:?}");
+        assert!((q.x - p.x).abs() < 1e-12 && (q.y - p.y).abs() < 1e-12);
     }
 }

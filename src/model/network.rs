@@ -90,6 +90,11 @@ pub struct LiRaNetConfig {
     /// (even counts straddle it at ±half a pitch).
     #[config(default = 21)]
     pub roi_samples: usize,
+    /// Calibration factors on the predicted Laplace scales along and across the actor's heading
+    /// (b_u, b_v), fitted after training so that 63.2 % of the errors fall within one scale
+    /// (`liranet calibrate`); absent = 1, 1 (the scales as trained).
+    #[config(default = "None")]
+    pub scale_calibration: Option<[f64; 2]>,
 }
 
 /// Conv + ReLU.

@@ -78,6 +78,11 @@ pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Devi
     if !diffs.is_empty() {
         return Err(Error::Weights(format!("{what}: trained for another config: {}", diffs.join("; "))));
     }
+    if let Some(k) = net_cfg.scale_calibration {
+        if !k.iter().all(|v| v.is_finite() && *v > 0.0) {
+            return Err(Error::Weights(format!("{what}: scale_calibration {k:?} must be two positive finite factors")));
+        }
+    }
     let want = LiRaNetConfig::for_runtime(cfg);
     if (net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints) != (want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints) {
         return Err(Error::Weights(format!(
@@ -172,6 +177,16 @@ mod tests {
         let mut off = cfg.clone();
         off.radar.enabled = false;
         assert!(matches!(load(&p, &off, &d), Err(Error::Weights(_))));
+        // Calibration factors travel in the metadata; non-positive ones are refused (JSON cannot
+        // carry a non-finite number: such a file fails as bad metadata).
+        let cal = small(&cfg).with_scale_calibration(Some([1.5, 0.75]));
+        save(&net, &cal, &cfg, &dir.join("cal")).unwrap();
+        assert_eq!(load(&dir.join("cal"), &cfg, &d).unwrap().1.scale_calibration, Some([1.5, 0.75]));
+        for bad in [[0.0, 1.0], [1.0, -0.0], [-2.0, 1.0]] {
+            save(&net, &small(&cfg).with_scale_calibration(Some(bad)), &cfg, &dir.join("cal-bad")).unwrap();
+            let e = load(&dir.join("cal-bad"), &cfg, &d).unwrap_err();
+            assert!(matches!(&e, Error::Weights(m) if m.contains("scale_calibration")), "{e}");
+        }
         // A file of garbage, and a truncated file.
         std::fs::write(dir.join("bad"), b"not a model").unwrap();
         assert!(matches!(load(&dir.join("bad"), &cfg, &d), Err(Error::Weights(_))));

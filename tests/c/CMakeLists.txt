@@ -40,6 +40,24 @@ target_link_options(test_threads PRIVATE ${_san})
 target_link_libraries(test_threads PRIVATE liranet::liranet Threads::Threads m)
 add_test(NAME threads COMMAND test_threads)
 
+# The plain overtaking scene of issue 9 through the C ABI (scenes written by
+# `liranet simulate --scripted …`; scripts/test.sh passes their folder and the shipped model).
+add_executable(test_overtake test_overtake.c)
+set_target_properties(test_overtake PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_compile_options(test_overtake PRIVATE ${_warn} ${_san})
+target_link_options(test_overtake PRIVATE ${_san})
+target_link_libraries(test_overtake PRIVATE liranet::liranet m)
+set(LIRANET_SCENES "" CACHE PATH "Folder with the scripted scenes overtake-left, overtake-right, empty")
+set(LIRANET_MODEL "" CACHE FILEPATH "Weights file the overtaking tests run")
+if(LIRANET_SCENES AND LIRANET_MODEL)
+  # Script constants (tools/src/sim/scripted.rs): the car starts 20 m ahead of the ego at
+  # x = -80 m and drives at 8 m/s, in the inner lane (y = -1.75 m, left of the ego) or the outer
+  # one (y = -5.25 m, right of the ego).
+  add_test(NAME overtake.left COMMAND test_overtake ${LIRANET_SCENES}/overtake-left ${LIRANET_MODEL} car -80 -1.75 8)
+  add_test(NAME overtake.right COMMAND test_overtake ${LIRANET_SCENES}/overtake-right ${LIRANET_MODEL} car -80 -5.25 8)
+  add_test(NAME overtake.empty_road COMMAND test_overtake ${LIRANET_SCENES}/empty ${LIRANET_MODEL} empty)
+endif()
+
 # One ctest per bad-input case, read from the case table in test_errors.c.
 file(STRINGS test_errors.c _cases REGEX "^    \\{\"[a-z0-9_]+\", test_")
 foreach(_line IN LISTS _cases)

@@ -15,7 +15,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Simulate a scene (lidar, five radars, poses, map, labels) and write it to a directory.
+    /// Simulate a scene (lidar, five radars, poses, map, labels) and write it to a directory, in
+    /// the native format or (`--format nuscenes`) as a nuScenes-format dataset.
     Simulate(cli::simulate::Args),
     /// Render lidar frames of a scene to PNG (bird's-eye view, ego frame).
     Render(cli::render::Args),
@@ -29,12 +30,17 @@ enum Cmd {
     /// (all, moving), minADE_k, calibration, the Kalman detect-track-predict baseline, and the
     /// Fig. 4 breakdown plots (radar model against no-radar model).
     Eval(cli::eval::Args),
+    /// Fit the Laplace-scale calibration factors of a trained model on calibration scenes (63.2 %
+    /// of the errors within one scale, along and across the heading) and write a calibrated copy.
+    Calibrate(cli::calibrate::Args),
     /// The paper's radar ablations (history, K and d, radar-grid resolution) by short training
     /// runs on the compact preset, each evaluated on held-out seeds; prints the plan and its cost
     /// first.
     Ablate(cli::ablate::Args),
     /// Print a preset's config JSON, or validate a config file, or print tensor shapes.
     Config(cli::config::Args),
+    /// Inspect a nuScenes-format dataset as liranet reads it (`stats`, `dump`).
+    Dataset(cli::dataset::Args),
 }
 
 fn main() {
@@ -47,6 +53,8 @@ fn main() {
         Cmd::Sanity(args) => cli::sanity::run(args),
         Cmd::Eval(args) => cli::eval::run(args),
         Cmd::Ablate(args) => cli::ablate::run(args),
+        Cmd::Calibrate(args) => cli::calibrate::run(args),
         Cmd::Config(args) => cli::config::run(args),
+        Cmd::Dataset(args) => cli::dataset::run(args),
     }
 }

@@ -7,7 +7,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 use liranet::Config;
 
 pub mod ablate;
+pub mod calibrate;
 pub mod config;
+pub mod dataset;
 pub mod eval;
 pub mod info;
 pub mod render;

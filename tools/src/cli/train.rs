@@ -73,13 +73,16 @@ pub struct Args {
     /// the motion evidence rather than which side of the ego a vehicle is on.
     #[arg(long, default_value_t = 0.5)]
     mirror_share: f64,
+    /// Weight λ of the trajectory loss in L = L_det + λ L_traj (the paper leaves it open).
+    #[arg(long, default_value_t = 0.5)]
+    lambda: f32,
     /// Output directory (checkpoint, state, final model).
     #[arg(long)]
     out: PathBuf,
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, out } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out } = args;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
     if radar_off {
@@ -91,12 +94,13 @@ pub fn run(args: Args) {
     }
     let trajectory = trajectory.into_lib();
     let modes = modes.unwrap_or(if trajectory == TrajectoryFormulation::Single { 1 } else { 16 });
-    if !(0.0..=1.0).contains(&beta) || !(b_gt > 0.0) || !(0.0..=1.0).contains(&flip_share) || !(0.0..=1.0).contains(&mirror_share) {
-        fail("--beta, --flip-share and --mirror-share must lie in [0, 1] and --b-gt be > 0");
+    if !(0.0..=1.0).contains(&beta) || !(b_gt > 0.0) || !(0.0..=1.0).contains(&flip_share) || !(0.0..=1.0).contains(&mirror_share) || !(lambda.is_finite() && lambda > 0.0) {
+        fail("--beta, --flip-share and --mirror-share must lie in [0, 1] and --b-gt and --lambda be > 0");
     }
     use liranet_tools::train::trainer::{RoiJitter, TrainSettings, TrajLoss};
     let settings = TrainSettings {
         lr,
+        lambda,
         traj_loss: match traj_loss {
             TrajLossArg::BetaNll => TrajLoss::BetaNll { beta },
             TrajLossArg::Kl => TrajLoss::Kl { b_gt },

@@ -6,6 +6,7 @@
 //! ([`diagnostics`]). Dependencies run one way: [`records`] ← [`baseline`] ← [`protocol`].
 
 pub mod baseline;
+pub mod calibration;
 pub mod diagnostics;
 pub mod metrics;
 pub mod plots;

@@ -10,8 +10,10 @@
 //!   t = 0, 1, 2, 3 s and FDE at 3 s (eq. 2) of the most probable mode (t = 0 is the detected box
 //!   centre); "moving" = ground-truth speed > 0.5 m/s (`sim::scene::MOVING_SPEED`);
 //! - minADE_k over the k most probable modes, k = 1, 3, 5, 10, 15, at 80 % recall;
-//! - calibration: the share of waypoint errors (per axis of the reference frame, all six
-//!   waypoints) within one predicted Laplace scale, against the nominal 63.2 %.
+//! - calibration: the share of waypoint errors (all six waypoints) within one predicted Laplace
+//!   scale, against the nominal 63.2 %, along and across the detected heading (the axes of the
+//!   predicted Laplace) and, for continuity, along the reference x and y axes (whose marginal
+//!   scales mix the two and are not Laplace scales of a turned vehicle).
 
 use liranet::Config;
 use liranet::decode::{BevBox, DecodeConfig, decode_trajectories};
@@ -171,7 +173,7 @@ pub fn gt_roi_predictions(p: &Pipeline, net: &(LiRaNet, LiRaNetConfig), device: 
     let (wp, logits) = (host(traj.waypoints)?, host(traj.mode_logits)?);
     p.recycle(inputs);
     let boxes: Vec<(BevBox, f64)> = gts.iter().map(|g| (g.bbox, 1.0)).collect();
-    let dets = decode_trajectories(&boxes, &wp, &logits, net.1.modes, net.1.waypoints, cfg.prediction.step_s);
+    let dets = decode_trajectories(&boxes, &wp, &logits, net.1.modes, net.1.waypoints, cfg.prediction.step_s, net.1.scale_calibration.unwrap_or([1.0, 1.0]));
     Ok(dets.iter().map(|d| d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect()).unwrap_or_default()).collect())
 }
 
@@ -201,6 +203,7 @@ pub fn collect_scene(cfg: &Config, model: &std::path::Path, scene: &Scene, opts:
                 bbox: d.bbox,
                 score: d.score,
                 modes: d.modes.iter().map(|m| (m.probability, m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect())).collect(),
+                actor_scales: d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.sigma_u, w.sigma_v]).collect()).unwrap_or_default(),
             })
             .collect();
         frames.push(FrameRecord { seed: scene.seed, t_us: l.t_us, ego: FrameLabels { t_us: l.t_us, ego_pose: l.ego_pose, objects: Vec::new() }, gts, dets });
@@ -316,6 +319,8 @@ pub struct MultiModal {
     pub calibration: [f64; 2],
     /// Waypoint-axis samples behind `calibration`.
     pub calibration_samples: usize,
+    /// The same share along and across the detected heading (`eval::calibration`).
+    pub calibration_actor: [f64; 2],
 }
 
 /// minADE_k (k in `ks`) and calibration over the TPs at `threshold`.
@@ -352,7 +357,9 @@ pub fn multi_modal(frames: &[FrameRecord], cfg: &Config, tps: &[TruePositive], t
     }
     let n = ex.len();
     let share = |v: &[(f64, f64)]| if n > 0 { within_one_scale(v) as f64 / n as f64 } else { f64::NAN };
-    MultiModal { modes, min_ade, calibration: [share(&ex), share(&ey)], calibration_samples: n }
+    let (ru, rv) = super::calibration::scale_ratios(frames, &chosen);
+    let within = |r: &[f64]| if r.is_empty() { f64::NAN } else { r.iter().filter(|&&v| v <= 1.0).count() as f64 / r.len() as f64 };
+    MultiModal { modes, min_ade, calibration: [share(&ex), share(&ey)], calibration_samples: n, calibration_actor: [within(&ru), within(&rv)] }
 }
 
 /// Everything reported for one model.
@@ -460,7 +467,7 @@ pub(crate) mod tests {
     }
 
     pub(crate) fn perfect(gts: &[GtRecord]) -> Vec<DetRecord> {
-        gts.iter().map(|g| DetRecord { bbox: g.bbox, score: 0.9, modes: vec![(1.0, g.future.iter().map(|f| { let f = f.unwrap(); [f[0], f[1], 0.5, 0.5] }).collect())] }).collect()
+        gts.iter().map(|g| DetRecord { bbox: g.bbox, score: 0.9, modes: vec![(1.0, g.future.iter().map(|f| { let f = f.unwrap(); [f[0], f[1], 0.5, 0.5] }).collect())], actor_scales: vec![[0.5, 0.5]; g.future.len()] }).collect()
     }
 
     #[test]
@@ -514,6 +521,7 @@ pub(crate) mod tests {
         assert!(r.multi.min_ade.iter().all(|m| m.1.abs() < 1e-12));
         // Zero error is within any positive scale.
         assert_eq!(r.multi.calibration, [1.0, 1.0]);
+        assert_eq!(r.multi.calibration_actor, [1.0, 1.0]);
         // The Kalman baseline converges on the 10 m/s vehicle: its 3 s error over the last frames
         // is small, and the parked one is predicted in place.
         let b = &r.baseline[1];

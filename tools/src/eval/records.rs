@@ -48,6 +48,9 @@ pub struct DetRecord {
     pub score: f64,
     /// Modes, most probable first: (probability, waypoints `[x, y, σx, σy]` at `step, 2·step, …`).
     pub modes: Vec<(f64, Vec<[f64; 4]>)>,
+    /// The most probable mode's Laplace scales along and across the box's heading `[b_u, b_v]`
+    /// per waypoint (what the calibration factors multiply).
+    pub actor_scales: Vec<[f64; 2]>,
 }
 
 /// One evaluated frame.

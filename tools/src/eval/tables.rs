@@ -38,17 +38,23 @@ pub fn multi_table(reports: &[ModelReport]) -> String {
     for k in &ks {
         s.push_str(&format!(" minADE_{k} |"));
     }
-    s.push_str(&format!(" within 1 σ, x | within 1 σ, y (nominal {:.1} %) |\n|---|---|", 100.0 * LAPLACE_WITHIN_ONE_SCALE));
+    s.push_str(&format!(" within 1 σ, along heading | across heading (nominal {:.1} %) | reference x | reference y |\n|---|---|", 100.0 * LAPLACE_WITHIN_ONE_SCALE));
     for _ in &ks {
         s.push_str("---|");
     }
-    s.push_str("---|---|\n");
+    s.push_str("---|---|---|---|\n");
     for r in reports {
         s.push_str(&format!("| {} | {} |", r.label, r.multi.modes));
         for (_, v, _) in &r.multi.min_ade {
             s.push_str(&format!(" {} |", metres(*v)));
         }
-        s.push_str(&format!(" {:.1} % | {:.1} % |\n", 100.0 * r.multi.calibration[0], 100.0 * r.multi.calibration[1]));
+        s.push_str(&format!(
+            " {:.1} % | {:.1} % | {:.1} % | {:.1} % |\n",
+            100.0 * r.multi.calibration_actor[0],
+            100.0 * r.multi.calibration_actor[1],
+            100.0 * r.multi.calibration[0],
+            100.0 * r.multi.calibration[1]
+        ));
     }
     s
 }

@@ -1,0 +1,105 @@
+//! Post-hoc calibration of the predicted Laplace scales (`liranet calibrate`).
+//!
+//! A Laplace of scale b holds 1 − e⁻¹ = 63.2 % of its mass within one scale of its centre. A
+//! network trained by (β-)NLL or KL need not meet that share on its own detections: the mean
+//! absolute error it learns to predict is not the 63.2 % quantile of a heavy-tailed error, and
+//! the KL pins the scales to the ground truth's. The fix is one factor per axis of the actor
+//! frame, fitted on scenes that are neither training nor evaluation scenes: along the heading
+//! (u) and across it (v), the 63.2 % quantile of |error| / b over the most probable mode's
+//! waypoints of the true positives at the operating point. The factors are stored in the
+//! network config (`scale_calibration`) and applied by the runtime's decoding.
+
+use super::records::{FrameRecord, TruePositive};
+
+/// The nominal share of a Laplace within one scale.
+pub const TARGET_SHARE: f64 = 0.632_120_558_828_557_7;
+
+/// Per-waypoint ratios `|e_u| / b_u` and `|e_v| / b_v` of the most probable mode of `tps`
+/// (errors rotated into the detected box's frame; waypoints without a future skipped).
+pub fn scale_ratios(frames: &[FrameRecord], tps: &[&TruePositive]) -> (Vec<f64>, Vec<f64>) {
+    let (mut ru, mut rv) = (Vec::new(), Vec::new());
+    for tp in tps {
+        let d = &frames[tp.frame].dets[tp.det];
+        let gt = &frames[tp.frame].gts[tp.gt];
+        let Some((_, wp)) = d.modes.first() else { continue };
+        let (c, s) = (d.bbox.yaw.cos(), d.bbox.yaw.sin());
+        for ((w, b), t) in wp.iter().zip(&d.actor_scales).zip(&gt.future) {
+            let Some(t) = t else { continue };
+            let (ex, ey) = (w[0] - t[0], w[1] - t[1]);
+            let (eu, ev) = (c * ex + s * ey, -s * ex + c * ey);
+            if b[0] > 0.0 && b[1] > 0.0 {
+                ru.push(eu.abs() / b[0]);
+                rv.push(ev.abs() / b[1]);
+            }
+        }
+    }
+    (ru, rv)
+}
+
+/// The factor `k` that puts `TARGET_SHARE` of `ratios` within `k` (its empirical 63.2 %
+/// quantile, linearly interpolated); `None` for fewer than 10 samples or a zero quantile.
+pub fn factor(ratios: &[f64]) -> Option<f64> {
+    let mut r: Vec<f64> = ratios.iter().copied().filter(|v| v.is_finite()).collect();
+    if r.len() < 10 {
+        return None;
+    }
+    r.sort_by(|a, b| a.total_cmp(b));
+    let pos = TARGET_SHARE * (r.len() - 1) as f64;
+    let (i, f) = (pos.floor() as usize, pos - pos.floor());
+    let q = if i + 1 < r.len() { r[i] * (1.0 - f) + r[i + 1] * f } else { r[i] };
+    (q > 0.0).then_some(q)
+}
+
+/// The calibration factors `[k_u, k_v]` for `tps` (multiply the current scales by them).
+pub fn fit(frames: &[FrameRecord], tps: &[&TruePositive]) -> Option<[f64; 2]> {
+    let (ru, rv) = scale_ratios(frames, tps);
+    Some([factor(&ru)?, factor(&rv)?])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::protocol::tests::frames;
+    use crate::eval::records::DetRecord;
+
+    #[test]
+    fn factor_is_the_632_quantile() {
+        // 0, 1, …, 100: the quantile at 0.632 is 63.212…
+        let r: Vec<f64> = (0..=100).map(|v| v as f64).collect();
+        assert!((factor(&r).unwrap() - 63.212_055_882_855_77).abs() < 1e-9);
+        // Scaling every ratio by 3 scales the factor by 3; order does not matter.
+        let mut r3: Vec<f64> = r.iter().rev().map(|v| 3.0 * v).collect();
+        r3.swap(3, 70);
+        assert!((factor(&r3).unwrap() - 3.0 * 63.212_055_882_855_77).abs() < 1e-9);
+        assert_eq!(factor(&[1.0; 5]), None, "too few samples");
+        assert_eq!(factor(&[0.0; 20]), None, "zero quantile");
+    }
+
+    #[test]
+    fn ratios_are_taken_in_the_box_frame() {
+        // One detection heading +90° (u = reference +y) at the truth's position, its 3 s
+        // waypoint off the truth by (+1, −4) in the reference frame: e_u = −4 along the heading,
+        // e_v = −1 across it (left of a +90° heading is −x). Scales b_u = 2, b_v = 0.5 → ratios
+        // 2 and 2.
+        let fr = frames(3, |_, gts| {
+            gts.iter()
+                .map(|g| {
+                    let mut bbox = g.bbox;
+                    bbox.yaw = std::f64::consts::FRAC_PI_2;
+                    let wp: Vec<[f64; 4]> = g.future.iter().map(|f| { let f = f.unwrap(); [f[0] + 1.0, f[1] - 4.0, 9.0, 9.0] }).collect();
+                    DetRecord { bbox, score: 0.9, actor_scales: vec![[2.0, 0.5]; wp.len()], modes: vec![(1.0, wp)] }
+                })
+                .collect()
+        });
+        let (_, tps, _) = crate::eval::protocol::match_all(&fr, 0.1);
+        assert!(!tps.is_empty());
+        let refs: Vec<&TruePositive> = tps.iter().collect();
+        let (ru, rv) = scale_ratios(&fr, &refs);
+        assert!(!ru.is_empty() && ru.len() == rv.len());
+        assert!(ru.iter().all(|r| (r - 2.0).abs() < 1e-9), "{ru:?}");
+        assert!(rv.iter().all(|r| (r - 2.0).abs() < 1e-9), "{rv:?}");
+        assert_eq!(ru.len(), 3 * 2 * 6, "3 frames × 2 vehicles × 6 waypoints");
+        let k = fit(&fr, &refs).unwrap();
+        assert!((k[0] - 2.0).abs() < 1e-9 && (k[1] - 2.0).abs() < 1e-9);
+    }
+}
