@@ -10,9 +10,12 @@ fn main() {
     println!("cargo:rerun-if-changed=src/ffi");
     println!("cargo:rerun-if-changed=cbindgen.toml");
     println!("cargo:rerun-if-changed=build.rs");
-    // A stable SONAME so that programs linked against an installed copy find it by name.
+    // A versioned SONAME (libliranet.so.<major>) so that programs linked against an installed copy
+    // find the ABI they were built for; cmake/ installs libliranet.so.<major>.<minor>.<patch> with
+    // the libliranet.so.<major> and libliranet.so links.
     if env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") {
-        println!("cargo:rustc-cdylib-link-arg=-Wl,-soname,libliranet.so");
+        let major = env::var("CARGO_PKG_VERSION_MAJOR").unwrap();
+        println!("cargo:rustc-cdylib-link-arg=-Wl,-soname,libliranet.so.{major}");
     }
     let mut config = cbindgen::Config::from_file(crate_dir.join("cbindgen.toml")).expect("cbindgen.toml");
     let (maj, min, pat) = (

@@ -34,8 +34,62 @@
 #define LIRANET_VERSION_STRING "0.1.0"
 
 
+// Most distinct radar sensor ids one context accepts; a frame from one more radar is refused
+// with `InvalidArgument`.
+#define MAX_RADARS 64
+
+// Radar is enabled but no radar frame (of any radar, empty frames included) has a timestamp
+// in the radar history `(t_ref − radar.history_s, t_ref]`. The radar model still runs (on
+// no points).
+#define NO_RADAR (1 << 0)
+
+// A radar known at the reference time (its first frame is at or before it) is stale: its
+// newest frame at or before `t_ref` is more than `radar.stale_after_s` older than `t_ref`.
+#define RADAR_STALE (1 << 1)
+
+// At least one lidar slot found no sweep near its target time (slot 0 always has one).
+#define LIDAR_SLOTS_MISSING (1 << 2)
+
+// No map raster has been set.
+#define NO_MAP (1 << 3)
+
+// The reference time, or the timestamp of a lidar sweep or radar frame used, is after the
+// newest pose held: its pose was extrapolated (up to `buffer.max_pose_extrapolation_s`).
+#define POSE_EXTRAPOLATED (1 << 4)
+
+// Every flag.
+#define ALL ((((NO_RADAR | RADAR_STALE) | LIDAR_SLOTS_MISSING) | NO_MAP) | POSE_EXTRAPOLATED)
+
 // Most sweeps of one modality (the config limits L and M to this).
 #define LIRANET_MAX_SWEEPS 32
+
+// Most distinct radars (sensor ids) one context accepts; a frame from one more radar is refused
+// with `LIRANET_STATUS_INVALID_ARGUMENT`. Also the size of the per-radar arrays of
+// `liranet_inputs_info`.
+#define LIRANET_MAX_RADARS 64
+
+// Degraded flag: radar is enabled but no radar frame (of any radar; frames with zero
+// detections count) has a timestamp in the radar history `(t_ref - radar.history_s, t_ref]`.
+// The radar model still runs, on no points.
+#define LIRANET_DEGRADED_NO_RADAR 1
+
+// Degraded flag: a radar known at the reference time (its first frame is at or before it) is
+// stale: its newest frame at or before `t_ref` is more than `radar.stale_after_s` (default
+// 0.3 s) older than `t_ref`. A radar that stopped sending stays stale; one that sends frames
+// with zero detections is alive.
+#define LIRANET_DEGRADED_RADAR_STALE 2
+
+// Degraded flag: at least one lidar slot found no sweep within half a sweep interval of its
+// target time (slot 0 always has one, else the call answers `LIRANET_STATUS_NO_DATA`).
+#define LIRANET_DEGRADED_LIDAR_SLOTS_MISSING 4
+
+// Degraded flag: no map raster has been set (the map tensor is zeros).
+#define LIRANET_DEGRADED_NO_MAP 8
+
+// Degraded flag: the reference time, or the timestamp of a lidar sweep or radar frame used, is
+// after the newest pose held, so its pose was extrapolated (`pose_extrapolated_us` says by how
+// much; at most `buffer.max_pose_extrapolation_s`).
+#define LIRANET_DEGRADED_POSE_EXTRAPOLATED 16
 
 // Most tensor dimensions.
 #define LIRANET_MAX_DIMS 6
@@ -67,6 +121,26 @@
 // `[C, H, W]` f32 map raster resampled into the lidar grid (zeros when no map is set).
 #define LIRANET_TENSOR_MAP 5
 
+// Log level: a call failed for a reason other than a refused sensor frame.
+#define LIRANET_LOG_ERROR 1
+
+// Log level: a sensor frame was refused (dropped, or out of order), arrived late (after a run
+// at or past its timestamp), or a run's inputs were degraded (`LIRANET_DEGRADED_*`).
+#define LIRANET_LOG_WARN 2
+
+// Log level: lifecycle events (context created or destroyed, model loaded, non-finite lidar
+// points skipped).
+#define LIRANET_LOG_INFO 3
+
+// Log level: per-run details (object count, stage timings).
+#define LIRANET_LOG_DEBUG 4
+
+// Messages of one kind let through per rate-limit window by default.
+#define LIRANET_LOG_DEFAULT_BURST 10
+
+// The default rate-limit window, milliseconds.
+#define LIRANET_LOG_DEFAULT_WINDOW_MS 10000
+
 // Point fields are 32-bit floats.
 #define LIRANET_SCALAR_F32 0
 
@@ -95,8 +169,15 @@
 // Timestamps (µs) beyond ±this are refused with `LIRANET_STATUS_INVALID_ARGUMENT` (2^60).
 #define LIRANET_MAX_ABS_TIMESTAMP_US 1152921504606846976
 
-// Largest accepted point stride in bytes.
+// Largest accepted point stride in bytes; a larger one is refused with
+// `LIRANET_STATUS_BAD_LAYOUT`.
 #define LIRANET_MAX_STRIDE 4096
+
+// Messages of one kind let through per window by default.
+#define DEFAULT_BURST 10
+
+// The rate-limit window by default, milliseconds.
+#define DEFAULT_WINDOW_MS 10000
 
 // Channels of the dense detection output: logit, dx, dy, sin, cos, ln l, ln w.
 #define DET_CHANNELS 7
@@ -110,42 +191,55 @@
 typedef enum liranet_status {
   // Success.
   LIRANET_STATUS_OK = 0,
-  // A required pointer argument was NULL.
+  // A required pointer argument was NULL — including a NULL `ctx` (a non-NULL handle that is
+  // not a live context is `LIRANET_STATUS_INVALID_CONTEXT`), and NULL `points` with
+  // `num_points` > 0.
   LIRANET_STATUS_NULL_POINTER = 1,
-  // An argument is invalid in a way no more specific code covers (bad enum value, tensor id,
-  // point buffer shorter than its count, detection at the sensor origin, too many radars, a
-  // timestamp beyond ±2^60 µs).
+  // An argument is invalid in a way no more specific code covers: unknown radar flags, unknown
+  // tensor id, an object or mode index out of range, a detection at the sensor origin, a
+  // radar sensor id beyond the `LIRANET_MAX_RADARS` (64) distinct radars a context accepts, a
+  // timestamp beyond ±2^60 µs, an unknown log level, a log rate-limit window of 0 ms.
   LIRANET_STATUS_INVALID_ARGUMENT = 2,
-  // The config is not valid JSON or does not match the config schema (unknown or missing field).
+  // The config is not UTF-8, not valid JSON, or does not match the config schema (unknown or
+  // missing field, wrong type).
   LIRANET_STATUS_CONFIG_PARSE = 3,
   // The config parsed, but a field holds an invalid value (the message names the field).
   LIRANET_STATUS_CONFIG_INVALID = 4,
   // A coordinate, pose entry or value is NaN or infinite.
   LIRANET_STATUS_NON_FINITE = 5,
-  // A point buffer with zero points.
+  // A lidar sweep with zero points (a radar frame with zero detections is valid).
   LIRANET_STATUS_EMPTY_INPUT = 6,
-  // More points than the configured limit.
+  // More points than the configured limit (`lidar.max_points_per_sweep`,
+  // `radar.max_points_per_frame`).
   LIRANET_STATUS_TOO_MANY_POINTS = 7,
-  // The point layout is impossible: stride smaller than a field needs, overlapping or missing
-  // required fields, unknown scalar type.
+  // The point layout is impossible: stride 0, above `LIRANET_MAX_STRIDE` (4096) or smaller than
+  // a field needs, overlapping, misaligned or missing required fields, a negative offset other
+  // than -1, unknown scalar type.
   LIRANET_STATUS_BAD_LAYOUT = 8,
   // A timestamp older than the newest already held for the same stream.
   LIRANET_STATUS_NON_MONOTONIC_TIMESTAMP = 9,
   // A timestamp equal to one already held for the same stream.
   LIRANET_STATUS_DUPLICATE_TIMESTAMP = 10,
-  // The pose history does not cover the frame's timestamp (or the reference time).
+  // The pose history does not cover the frame's timestamp (or the reference time): before the
+  // oldest pose held (the history keeps `buffer.pose_history_s`, by default 1.6 s, and at most
+  // `buffer.max_poses` poses) or more than `buffer.max_pose_extrapolation_s` after the newest.
   LIRANET_STATUS_POSE_NOT_COVERED = 11,
   // A pose or extrinsic is not a rigid transform (e.g. row-major, scaled, reflected).
   LIRANET_STATUS_INVALID_POSE = 12,
-  // The map raster is malformed: zero width or height, bad resolution, too large.
+  // The map raster is malformed: unknown dtype or layout, zero width or height, more than
+  // `map.max_pixels` pixels, `meters_per_pixel` not finite and > 0, `data_bytes` shorter than
+  // the raster. (A NULL `data` is `LIRANET_STATUS_NULL_POINTER`; a non-finite f32 pixel or
+  // pose entry `LIRANET_STATUS_NON_FINITE`; a non-rigid pose `LIRANET_STATUS_INVALID_POSE`.)
   LIRANET_STATUS_INVALID_MAP = 13,
   // The map raster's channel count differs from the config's `map.channels`.
   LIRANET_STATUS_MAP_CHANNEL_MISMATCH = 14,
-  // The context handle is not a live context (destroyed, or never created).
+  // The (non-NULL) context handle is not a live context (destroyed, or never created).
   LIRANET_STATUS_INVALID_CONTEXT = 15,
   // No lidar sweep near the reference time.
   LIRANET_STATUS_NO_DATA = 16,
-  // The weights file cannot be read or does not match the config.
+  // The weights file cannot be read, is corrupt (truncated, bad header length or header, a
+  // tensor of another dtype than F32, a non-finite value, a tensor missing or unexpected, a
+  // wrong shape) or does not match the config; the message says which.
   LIRANET_STATUS_WEIGHTS = 17,
   // A run was requested on a context without model weights.
   LIRANET_STATUS_NO_MODEL = 18,
@@ -185,7 +279,7 @@ typedef struct liranet_inputs_info {
   uint64_t lidar_points_in_grid[LIRANET_MAX_SWEEPS];
   // M, the number of radar sweeps (0 when radar is disabled).
   uint32_t radar_sweeps;
-  // Distinct radars that contributed.
+  // Distinct radars with a frame (frames with zero detections included) in the radar history.
   uint32_t radar_sensors;
   // Per radar sweep, detections in its interval.
   uint64_t radar_points_per_sweep[LIRANET_MAX_SWEEPS];
@@ -193,12 +287,31 @@ typedef struct liranet_inputs_info {
   uint64_t radar_cells_associated;
   // 1 when a map was set.
   uint32_t map_present;
+  // Bit set of `LIRANET_DEGRADED_*` flags: what was missing (0 when nothing).
+  uint32_t degraded;
   // Time spent taking buffer snapshots and selecting sweeps, ms.
   double buffering_ms;
   // Time spent on motion compensation, ms.
   double motion_ms;
   // Time spent building the BEV tensors, ms.
   double features_ms;
+  // How far past the newest pose held the latest time whose pose was needed lies, µs (0 when
+  // no pose was extrapolated).
+  int64_t pose_extrapolated_us;
+  // Per lidar slot, points its sweep lost at decoding to a non-finite field (only with the
+  // config's `lidar.skip_non_finite`; 0 for empty slots).
+  uint64_t lidar_points_skipped[LIRANET_MAX_SWEEPS];
+  // Radars known at the reference time (their first frame is at or before it), at most
+  // `LIRANET_MAX_RADARS`; entries `[0, radars_known)` of the arrays below are valid, by
+  // increasing id. `radar_sensors` counts those with a frame in the radar history.
+  uint32_t radars_known;
+  // Per known radar, its sensor id.
+  uint32_t radar_ids[LIRANET_MAX_RADARS];
+  // Per known radar, the timestamp of its newest frame at or before the reference time, µs
+  // (INT64_MIN when that frame is no longer held: older than the buffers keep).
+  int64_t radar_newest_us[LIRANET_MAX_RADARS];
+  // Per known radar, 1 when it is stale (see `LIRANET_DEGRADED_RADAR_STALE`), else 0.
+  uint8_t radar_stale[LIRANET_MAX_RADARS];
 } liranet_inputs_info;
 
 // A read-only view of one tensor; `data` stays valid until `liranet_inputs_destroy`.
@@ -214,6 +327,13 @@ typedef struct liranet_tensor {
   // Product of the dimensions.
   uint64_t num_elements;
 } liranet_tensor;
+
+// A log callback: `level` is a `LIRANET_LOG_*` value, `message` a NUL-terminated UTF-8 string
+// valid only during the call (copy it to keep it), `user_data` what was passed to
+// `liranet_set_log_callback`. It runs on the thread that produced the message — any thread
+// that calls into liranet — so it may run on several threads at once and must be thread-safe.
+// liranet calls made from inside it log nothing (no recursion).
+typedef void (*liranet_log_callback)(void *user_data, uint32_t level, const char *message);
 
 // Byte layout of a lidar point record. Offsets are in bytes from the start of a record;
 // `LIRANET_FIELD_ABSENT` (-1) marks an absent optional field. x, y, z are required.
@@ -267,7 +387,10 @@ typedef struct liranet_lidar_sweep {
 } liranet_lidar_sweep;
 
 // One radar frame: one sensor's detections at one time. Each `sensor_id` is its own stream with
-// strictly increasing timestamps; streams of different radars may interleave freely.
+// strictly increasing timestamps; streams of different radars may interleave freely. At most
+// `LIRANET_MAX_RADARS` (64) distinct ids per context. A frame with `num_points` 0 (and `points`
+// then may be NULL) is valid: a radar cycle that saw nothing, which keeps the radar from being
+// reported stale.
 typedef struct liranet_radar_frame {
   // Capture time, µs.
   int64_t timestamp_us;
@@ -277,7 +400,8 @@ typedef struct liranet_radar_frame {
   uint32_t flags;
   // Sensor → vehicle, column-major 4×4.
   double extrinsic[16];
-  // Detection records in the sensor frame (read during the call only).
+  // Detection records in the sensor frame (read during the call only); may be NULL when
+  // `num_points` is 0.
   const void *points;
   // Number of records.
   size_t num_points;
@@ -400,17 +524,48 @@ size_t liranet_context_last_error(const struct liranet_context *ctx, char *buf, 
 enum liranet_status liranet_context_get_config(const struct liranet_context *ctx, char *buf, size_t capacity, size_t *out_len);
 
 // Builds the network inputs for `t_ref_us` and returns them in `*out_inputs` (NULL on failure).
-// Needs a lidar sweep within half a sweep interval of `t_ref_us` and a pose covering it.
+// Needs a lidar sweep within half a sweep interval of `t_ref_us` (else
+// `LIRANET_STATUS_NO_DATA`) and a pose covering it; anything else missing (radar, older lidar
+// slots, the map, an exact pose) is reported in the info's `degraded` flags, not refused.
 enum liranet_status liranet_compute_inputs(struct liranet_context *ctx, int64_t t_ref_us, struct liranet_inputs **out_inputs);
 
 // Releases inputs. NULL is a no-op. Each handle must be destroyed exactly once.
 void liranet_inputs_destroy(struct liranet_inputs *inputs);
 
-// Fills `*out` with the summary of the inputs.
+// Fills `*out` with the summary of the inputs: what contributed (lidar slots, radars and the
+// newest frame of each, the map) and what was missing (`degraded`).
 enum liranet_status liranet_inputs_get_info(const struct liranet_inputs *inputs, struct liranet_inputs_info *out);
 
 // Fills `*out` with a view of tensor `which` (`LIRANET_TENSOR_*`).
 enum liranet_status liranet_inputs_get_tensor(const struct liranet_inputs *inputs, uint32_t which, struct liranet_tensor *out);
+
+// Sets the process-wide log callback (one for all contexts), or with `callback` NULL removes
+// it. Default: none, so the library prints nothing. `user_data` is passed back unchanged and
+// must stay valid until the callback is replaced or removed. When this returns, no other
+// thread is still inside the previous callback (it waits for calls in flight to return; called
+// from inside a callback it does not wait), so the old `user_data` may then be freed. Resets
+// the rate-limit counters. Safe to call from any thread at any time.
+//
+// What is logged (each message kind — one entry point and status, one flag set, … — at most
+// `LIRANET_LOG_DEFAULT_BURST` times per `LIRANET_LOG_DEFAULT_WINDOW_MS`, see
+// `liranet_set_log_rate_limit`; the next message after a window says how many were held back):
+// `LIRANET_LOG_WARN` for every refused push ("frame dropped", "frame out of order"), a lidar
+// sweep or radar frame at or before a reference time inputs were already built for ("late
+// frame"), and inputs or runs with `degraded` flags; `LIRANET_LOG_ERROR` for any other failed
+// call on a context; `LIRANET_LOG_INFO`, `LIRANET_LOG_DEBUG` as their constants say.
+enum liranet_status liranet_set_log_callback(liranet_log_callback callback, void *user_data);
+
+// Messages less severe than `level` (`LIRANET_LOG_ERROR` … `LIRANET_LOG_DEBUG`) are not passed
+// to the callback (nor formatted). Default `LIRANET_LOG_INFO`. Any other value answers
+// `LIRANET_STATUS_INVALID_ARGUMENT` and changes nothing. Process-wide; any thread.
+enum liranet_status liranet_set_log_level(uint32_t level);
+
+// Lets at most `max_per_window` messages of one kind through per `window_ms` milliseconds
+// (`max_per_window` 0: no limit); the first message of a kind after messages were held back
+// ends with "(N similar message(s) suppressed)". Default `LIRANET_LOG_DEFAULT_BURST` per
+// `LIRANET_LOG_DEFAULT_WINDOW_MS`. `window_ms` 0 with a limit answers
+// `LIRANET_STATUS_INVALID_ARGUMENT`. Resets the counters. Process-wide; any thread.
+enum liranet_status liranet_set_log_rate_limit(uint32_t max_per_window, uint32_t window_ms);
 
 // The layout of `pcl::PointXYZI` (32 bytes: x, y, z at 0, 4, 8; intensity at 16).
 struct liranet_lidar_layout liranet_lidar_layout_pcl_xyzi(void);
@@ -422,10 +577,14 @@ struct liranet_lidar_layout liranet_lidar_layout_packed_xyzi(void);
 struct liranet_radar_layout liranet_radar_layout_packed(void);
 
 // Pushes a lidar sweep. The pose history must cover `timestamp_us` (push poses first; up to
-// `buffer.max_pose_extrapolation_s` past the newest pose is accepted).
+// `buffer.max_pose_extrapolation_s` past the newest pose is accepted). A point with a NaN or
+// infinite field refuses the sweep with `LIRANET_STATUS_NON_FINITE`, unless the config sets
+// `lidar.skip_non_finite` (then such points are skipped and counted in the inputs info's
+// `lidar_points_skipped`).
 enum liranet_status liranet_push_lidar(struct liranet_context *ctx, const struct liranet_lidar_sweep *sweep);
 
-// Pushes a radar frame. The pose history must cover `timestamp_us`.
+// Pushes a radar frame. The pose history must cover `timestamp_us`. Zero detections are
+// accepted (see `liranet_radar_frame`).
 enum liranet_status liranet_push_radar(struct liranet_context *ctx, const struct liranet_radar_frame *frame);
 
 // Pushes an ego pose: vehicle → world at `timestamp_us`, column-major 4×4 (`pose` points to 16
@@ -437,7 +596,10 @@ enum liranet_status liranet_set_map(struct liranet_context *ctx, const struct li
 
 // Runs buffers → features → network → decode for `t_ref_us` and returns the result in
 // `*out_result` (NULL on failure). A context created without weights answers
-// `LIRANET_STATUS_NO_MODEL`.
+// `LIRANET_STATUS_NO_MODEL`; no lidar sweep near `t_ref_us`, `LIRANET_STATUS_NO_DATA`. With
+// radar, older lidar slots or the map missing the run still happens (the radar model runs on
+// no points) and `liranet_result_get_info` reports it in `degraded`. Objects scoring below the
+// config's `detection.score_threshold` (default 0.1) are not returned.
 enum liranet_status liranet_run(struct liranet_context *ctx, int64_t t_ref_us, struct liranet_result **out_result);
 
 // Releases a result. NULL is a no-op. Each result must be destroyed exactly once.
@@ -453,6 +615,12 @@ enum liranet_status liranet_result_get_object(const struct liranet_result *resul
 // `capacity` waypoints into `out_waypoints`; the number of waypoints the mode has goes into
 // `*out_num_waypoints` (`LIRANET_STATUS_BUFFER_TOO_SMALL` when it exceeds `capacity`).
 enum liranet_status liranet_result_get_mode(const struct liranet_result *result, size_t index, size_t mode, double *out_probability, struct liranet_waypoint *out_waypoints, size_t capacity, size_t *out_num_waypoints);
+
+// Fills `*out` with what went into the run — the same summary `liranet_inputs_get_info` gives
+// for `liranet_compute_inputs` at that reference time: lidar slots present, radars known with
+// their newest frame and staleness, map present, pose extrapolation, the `degraded` flags.
+// `*out` is a copy; it stays valid after the result is destroyed. Any thread.
+enum liranet_status liranet_result_get_info(const struct liranet_result *result, struct liranet_inputs_info *out);
 
 // Fills `*out` with the per-stage timings of the run, and `*out_t_ref_us` (may be NULL) with its
 // reference time.

@@ -21,7 +21,13 @@ cmake --build "$BUILD/liranet"
 cmake --install "$BUILD/liranet" >/dev/null
 
 echo "== C ABI tests (ASan + UBSan) against the installed package"
-cmake -S tests/c -B "$BUILD/ctest" -DCMAKE_PREFIX_PATH="$PREFIX" -DLIRANET_SANITIZE=ON >/dev/null
+# The overtaking scenes of issue 9 (the ego at 10 m/s passing a car at 8 m/s, the car left or
+# right of it, or the ego alone), replayed through the C ABI with the shipped default model.
+for w in overtake-left overtake-right empty; do
+  ./target/release/liranet simulate --scripted "$w" --seed 11 --seconds 5 --out "$BUILD/scenes/$w" >/dev/null
+done
+cmake -S tests/c -B "$BUILD/ctest" -DCMAKE_PREFIX_PATH="$PREFIX" -DLIRANET_SANITIZE=ON \
+  -DLIRANET_SCENES="$BUILD/scenes" -DLIRANET_MODEL="$ROOT/models/liranet-compact.safetensors" >/dev/null
 cmake --build "$BUILD/ctest" -j2
 ctest --test-dir "$BUILD/ctest" --output-on-failure
 
@@ -42,6 +48,17 @@ echo "== the nuScenes reader against the official devkit (a venv with nuscenes-d
 if [ "${LIRANET_SKIP_DEVKIT:-0}" != 1 ]; then
   bash scripts/nuscenes_devkit_check.sh "$BUILD/nuscenes-devkit-check" | tail -n 1
 fi
+
+echo "== train and evaluate on a nuScenes-format dataset, end to end (2 exported scenes x 4 s; figures are not the point)"
+NUSC=$BUILD/nuscenes-e2e
+rm -rf "$NUSC"
+./target/release/liranet simulate --format nuscenes --seed 5 --seconds 4 --scenes 2 --version v1.0-mini --out "$NUSC/data" >/dev/null
+./target/release/liranet train --nuscenes "$NUSC/data" --version v1.0-mini --split mini_train --steps 3 --batch 1 --out "$NUSC/model" >/dev/null 2>&1
+./target/release/liranet eval --nuscenes "$NUSC/data" --version v1.0-mini --split mini_train --model "$NUSC/model/model.safetensors=nusc" --out "$NUSC/report.md" >/dev/null
+grep -q "nuScenes-format dataset" "$NUSC/report.md" && grep -q "AP@0.5" "$NUSC/report.md"
+SAMPLE=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[2]["token"])' "$NUSC/data/v1.0-mini/sample.json")
+./target/release/liranet render --nuscenes "$NUSC/data" --version v1.0-mini --sample "$SAMPLE" --out "$NUSC/keyframe.png" >/dev/null
+test -s "$NUSC/keyframe.png" && echo "nuScenes-format train, eval and render: ok"
 
 echo "== the evaluation protocol and the ablation plan, end to end on a short held-out scene"
 ./target/release/liranet eval --model models/liranet-compact.safetensors=radar --model models/liranet-compact-radar-off.safetensors=no-radar \

@@ -55,6 +55,11 @@ pub struct LidarConfig {
     pub sweep_interval_s: f64,
     /// Most points accepted in one sweep; more is refused with `TOO_MANY_POINTS`.
     pub max_points_per_sweep: usize,
+    /// When true, points with a NaN or infinite field (x, y, z or intensity) are skipped instead
+    /// of refusing the whole sweep with `NON_FINITE` (non-dense or organised clouds); how many
+    /// were skipped is reported per slot in the inputs info. Default false.
+    #[serde(default)]
+    pub skip_non_finite: bool,
 }
 
 /// The radar feature grid and the graph that associates radar points to its cells (paper §3.2).
@@ -79,6 +84,36 @@ pub struct RadarConfig {
     pub max_points_per_frame: usize,
     /// Most detections held per radar sweep at inference; the newest are kept.
     pub max_points_per_sweep: usize,
+    /// A radar is *stale* at a reference time when its newest frame at or before that time
+    /// (frames with zero detections count: they say "alive, nothing seen") is older than this,
+    /// seconds. Reported in the inputs info and as `LIRANET_DEGRADED_RADAR_STALE`. Default 0.3 s
+    /// (about four cycles of a 13 Hz radar).
+    #[serde(default = "default_stale_after_s")]
+    pub stale_after_s: f64,
+}
+
+fn default_stale_after_s() -> f64 {
+    0.3
+}
+
+fn default_score_threshold() -> f64 {
+    0.1
+}
+
+/// Detection decoding settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetectionConfig {
+    /// Objects scoring below this (sigmoid of the detection logit, in [0, 1)) are not returned.
+    /// Default 0.1.
+    #[serde(default = "default_score_threshold")]
+    pub score_threshold: f64,
+}
+
+impl Default for DetectionConfig {
+    fn default() -> Self {
+        DetectionConfig { score_threshold: default_score_threshold() }
+    }
 }
 
 /// The HD-map raster input.
@@ -112,6 +147,12 @@ pub struct BufferConfig {
     pub max_poses: usize,
     /// Half-width of the window over which ego velocity is differentiated from poses, seconds.
     pub velocity_window_s: f64,
+    /// How long the pose history keeps poses, seconds before the newest pose (a sensor frame or
+    /// reference time older than that is answered `POSE_NOT_COVERED`). `null` (the default): the
+    /// minimum the features need, [`Config::min_pose_history_s`] (1.6 s on both presets); a
+    /// number must be at least that and at most 3600. `max_poses` bounds the count as well.
+    #[serde(default)]
+    pub pose_history_s: Option<f64>,
 }
 
 /// The whole configuration.
@@ -134,6 +175,9 @@ pub struct Config {
     pub buffer: BufferConfig,
     /// Compute device for the network.
     pub device: DeviceKind,
+    /// Detection decoding (score threshold).
+    #[serde(default)]
+    pub detection: DetectionConfig,
 }
 
 /// Derived grid sizes (cells, bins, tensor shapes).
@@ -182,6 +226,7 @@ impl Config {
                 sweeps: 5,
                 sweep_interval_s: 0.1,
                 max_points_per_sweep: 400_000,
+                skip_non_finite: false,
             },
             radar: RadarConfig {
                 enabled: true,
@@ -192,11 +237,13 @@ impl Config {
                 max_distance_cells: Some(10.0),
                 max_points_per_frame: 4096,
                 max_points_per_sweep: 8192,
+                stale_after_s: default_stale_after_s(),
             },
             map: MapConfig { channels: 3, max_pixels: 64 << 20 },
             prediction: PredictionConfig { horizon_s: 3.0, step_s: 0.5 },
-            buffer: BufferConfig { max_pose_extrapolation_s: 0.05, max_poses: 4096, velocity_window_s: 0.05 },
+            buffer: BufferConfig { max_pose_extrapolation_s: 0.05, max_poses: 4096, velocity_window_s: 0.05, pose_history_s: None },
             device: DeviceKind::Cpu,
+            detection: DetectionConfig::default(),
         }
     }
 
@@ -217,12 +264,17 @@ impl Config {
                 y_min: -40.0,
                 y_max: 40.0,
                 resolution_m: 0.4,
-                z_min: -2.0,
-                z_max: 4.0,
+                // Bin edges at −0.7, 0.3, 1.3, 2.3, 3.3 m: the ground (z ≈ 0 in the vehicle
+                // frame) has a bin to itself, and vehicle bodies (0.3–2 m) fill the two above it
+                // (edges at whole metres split the ground's returns between two bins that every
+                // road cell lights). Models trained before this carry z ∈ [−2, 4) in their files.
+                z_min: -1.7,
+                z_max: 4.3,
                 z_resolution_m: 1.0,
                 sweeps: 5,
                 sweep_interval_s: 0.1,
                 max_points_per_sweep: 400_000,
+                skip_non_finite: false,
             },
             radar: RadarConfig {
                 enabled: true,
@@ -233,11 +285,13 @@ impl Config {
                 max_distance_cells: Some(5.0),
                 max_points_per_frame: 4096,
                 max_points_per_sweep: 8192,
+                stale_after_s: default_stale_after_s(),
             },
             map: MapConfig { channels: 3, max_pixels: 64 << 20 },
             prediction: PredictionConfig { horizon_s: 3.0, step_s: 0.5 },
-            buffer: BufferConfig { max_pose_extrapolation_s: 0.05, max_poses: 4096, velocity_window_s: 0.05 },
+            buffer: BufferConfig { max_pose_extrapolation_s: 0.05, max_poses: 4096, velocity_window_s: 0.05, pose_history_s: None },
             device: DeviceKind::Cpu,
+            detection: DetectionConfig::default(),
         }
     }
 
@@ -384,6 +438,19 @@ impl Config {
             return Err(bad("buffer.max_poses", format!("must be in 2..=1000000, got {}", b.max_poses)));
         }
         pos("buffer.velocity_window_s", b.velocity_window_s)?;
+        if let Some(h) = b.pose_history_s {
+            let min = self.min_pose_history_s();
+            if !(h.is_finite() && h >= min && h <= 3600.0) {
+                return Err(bad("buffer.pose_history_s", format!("must be null or in [{min}, 3600] s (the features need {min} s), got {h}")));
+            }
+        }
+        if !(r.stale_after_s.is_finite() && r.stale_after_s > 0.0 && r.stale_after_s <= 60.0) {
+            return Err(bad("radar.stale_after_s", format!("must be in (0, 60] s, got {}", r.stale_after_s)));
+        }
+        let st = self.detection.score_threshold;
+        if !(st.is_finite() && (0.0..1.0).contains(&st)) {
+            return Err(bad("detection.score_threshold", format!("must be in [0, 1), got {st}")));
+        }
         Ok(())
     }
 
@@ -414,6 +481,23 @@ impl Config {
     pub fn history_window_s(&self) -> f64 {
         let lidar = self.lidar.sweep_interval_s * (self.lidar.sweeps as f64 - 0.5);
         lidar.max(self.radar.history_s)
+    }
+
+    /// How long the lidar and radar buffers keep frames before the newest one, seconds: the
+    /// history window plus a 0.5 s margin.
+    pub fn sensor_retention_s(&self) -> f64 {
+        self.history_window_s() + 0.5
+    }
+
+    /// The least pose history the features need, seconds: the sensor retention, the velocity
+    /// window on both sides and a 0.5 s margin (1.6 s on both presets).
+    pub fn min_pose_history_s(&self) -> f64 {
+        self.sensor_retention_s() + 2.0 * self.buffer.velocity_window_s + 0.5
+    }
+
+    /// The pose history's retention: `buffer.pose_history_s`, or the minimum when it is null.
+    pub fn pose_history_s(&self) -> f64 {
+        self.buffer.pose_history_s.unwrap_or_else(|| self.min_pose_history_s())
     }
 }
 

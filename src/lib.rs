@@ -22,6 +22,7 @@ pub mod features;
 #[allow(unsafe_code)]
 pub mod ffi;
 pub mod geometry;
+pub mod log;
 pub mod model;
 pub mod motion;
 pub mod pipeline;

@@ -7,13 +7,15 @@
 //! sensor driver's push. A push is atomic: it is decoded and validated completely before the
 //! buffer is touched, so a bad frame leaves the held data as it was.
 
+use std::sync::atomic::{AtomicI64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
 use std::time::Instant;
 
 use crate::buffer::{LidarBuffer, PoseBuffer, RadarBuffer, StoredLidar, StoredRadar, us};
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::features::{Tensor, lidar, map, radar};
+use crate::features::{RadarStatus, Tensor, degraded, lidar, map, radar};
+use crate::log;
 use crate::geometry::{Pose, pose_from_col_major};
 use crate::motion::{self, RadarSweepPoints};
 use crate::sensors::{LidarSweep, MapDtype, MapLayout, MapRaster, PointLayout, RadarFrame};
@@ -58,6 +60,8 @@ pub struct RunOutput {
     pub detections: Vec<Detection>,
     /// Stage timings.
     pub timings: RunTimings,
+    /// What went into the run: sensors present and missing, the `degraded` flags.
+    pub info: InputsInfo,
 }
 
 /// Memory held by the buffers (for bounding tests and diagnostics).
@@ -98,6 +102,9 @@ pub struct Pipeline {
     occupancy_pool: Mutex<Vec<Vec<f32>>>,
     model: RwLock<Option<Arc<Model>>>,
     decode: RwLock<DecodeConfig>,
+    /// The newest reference time inputs were built for (`i64::MIN` before the first): a sensor
+    /// frame at or before it arrived too late for that run.
+    newest_ref_us: AtomicI64,
 }
 
 /// Most recycled occupancy buffers kept.
@@ -119,24 +126,22 @@ fn to_vec<const D: usize>(t: burn::prelude::Tensor<D>) -> Result<Vec<f32>> {
     t.into_data().convert::<f32>().try_into_vec::<f32>().map_err(|e| Error::Internal(format!("tensor readback: {e:?}")))
 }
 
-/// Margin kept in the buffers beyond the history the features look at, seconds.
-const RETENTION_MARGIN_S: f64 = 0.5;
-
 impl Pipeline {
     /// A pipeline for a validated config.
     pub fn new(cfg: Config) -> Result<Self> {
         cfg.validate()?;
-        let window = cfg.history_window_s() + RETENTION_MARGIN_S;
+        let window = cfg.sensor_retention_s();
         let lidar_slots = cfg.lidar.sweeps;
         Ok(Pipeline {
-            poses: RwLock::new(PoseBuffer::new(cfg.buffer.max_poses, window + 2.0 * cfg.buffer.velocity_window_s + 0.5, cfg.buffer.max_pose_extrapolation_s)),
+            poses: RwLock::new(PoseBuffer::new(cfg.buffer.max_poses, cfg.pose_history_s(), cfg.buffer.max_pose_extrapolation_s)),
             // Sweeps arrive at most ~100 Hz in practice; the count cap bounds memory regardless.
             lidar: Mutex::new(LidarBuffer::new(window, (lidar_slots * 8).max(16))),
             radar: Mutex::new(RadarBuffer::new(window, 4096)),
             map: RwLock::new(None),
             occupancy_pool: Mutex::new(Vec::new()),
             model: RwLock::new(None),
-            decode: RwLock::new(DecodeConfig::default()),
+            decode: RwLock::new(DecodeConfig { score_threshold: cfg.detection.score_threshold, ..DecodeConfig::default() }),
+            newest_ref_us: AtomicI64::new(i64::MIN),
             cfg,
         })
     }
@@ -170,8 +175,23 @@ impl Pipeline {
         check_time(sweep.timestamp_us, "lidar sweep")?;
         lock(&self.lidar).check_append(sweep.timestamp_us)?;
         let pose = self.pose_for_push(sweep.timestamp_us, &format!("lidar sweep at {} µs", sweep.timestamp_us))?;
+        let (t, skipped) = (sweep.timestamp_us, sweep.skipped_non_finite);
         let stored = StoredLidar::from_sweep(sweep, pose);
-        lock(&self.lidar).push(stored)
+        lock(&self.lidar).push(stored)?;
+        if skipped > 0 {
+            log::info(("lidar points skipped", 0), || format!("lidar sweep at {t} µs: skipped {skipped} point(s) with a non-finite field (lidar.skip_non_finite)"));
+        }
+        self.warn_if_late(t, "lidar sweep", 0);
+        Ok(())
+    }
+
+    /// Warns when a frame at `t` arrived after inputs were already built for a reference time at
+    /// or after it (it missed that run).
+    fn warn_if_late(&self, t: i64, what: &str, kind: u64) {
+        let r = self.newest_ref_us.load(Ordering::Relaxed);
+        if t <= r {
+            log::warn(("late frame", kind), || format!("late frame: {what} at {t} µs arrived after a run at {r} µs ({} ms late)", (r - t) as f64 / 1e3));
+        }
     }
 
     /// Decodes and pushes a lidar sweep from raw bytes (points in the sensor frame).
@@ -184,8 +204,11 @@ impl Pipeline {
         check_time(frame.timestamp_us, "radar frame")?;
         lock(&self.radar).check_append(frame.sensor_id, frame.timestamp_us)?;
         let pose = self.pose_for_push(frame.timestamp_us, &format!("radar frame from sensor {} at {} µs", frame.sensor_id, frame.timestamp_us))?;
+        let (t, id) = (frame.timestamp_us, frame.sensor_id);
         let stored = StoredRadar::from_frame(frame, pose);
-        lock(&self.radar).push(stored)
+        lock(&self.radar).push(stored)?;
+        self.warn_if_late(t, &format!("radar frame from sensor {id}"), 1);
+        Ok(())
     }
 
     /// Decodes and pushes a radar frame from raw bytes.
@@ -221,6 +244,7 @@ impl Pipeline {
         let device = crate::model::device::device_for(self.cfg.device)?;
         let (net, net_cfg) = crate::model::weights::load(path, &self.cfg, &device)?;
         *write(&self.model) = Some(Arc::new(Model { net, net_cfg, device }));
+        log::info(("model loaded", 0), || format!("model loaded from {}", path.display()));
         Ok(())
     }
 
@@ -258,17 +282,25 @@ impl Pipeline {
         let detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s, model.net_cfg.scale_calibration.unwrap_or([1.0, 1.0]));
         let t2 = Instant::now();
         let info = inputs.info.timings;
+        let full_info = inputs.info.clone();
         self.recycle(inputs);
-        Ok(RunOutput {
-            t_ref_us: t_ref,
-            detections,
-            timings: RunTimings {
-                buffering_ms: info.buffering_ms,
-                features_ms: info.motion_ms + info.features_ms,
-                network_ms: (t1 - t0).as_secs_f64() * 1e3,
-                decode_ms: (t2 - t1).as_secs_f64() * 1e3,
-            },
-        })
+        let timings = RunTimings {
+            buffering_ms: info.buffering_ms,
+            features_ms: info.motion_ms + info.features_ms,
+            network_ms: (t1 - t0).as_secs_f64() * 1e3,
+            decode_ms: (t2 - t1).as_secs_f64() * 1e3,
+        };
+        log::debug(("run", 0), || {
+            format!(
+                "run at {t_ref} µs: {} object(s); buffering {:.2} ms, features {:.2} ms, network {:.2} ms, decode {:.2} ms",
+                detections.len(),
+                timings.buffering_ms,
+                timings.features_ms,
+                timings.network_ms,
+                timings.decode_ms
+            )
+        });
+        Ok(RunOutput { t_ref_us: t_ref, detections, timings, info: full_info })
     }
 
     /// Hands a used set of inputs back so that its large buffers are reused by the next call.
@@ -317,6 +349,7 @@ impl Pipeline {
             let rb = lock(&self.radar);
             (0..m).map(|k| rb.window(t_ref - (k as i64 + 1) * dr, t_ref - k as i64 * dr)).collect()
         };
+        let radars_known = if cfg.radar.enabled { lock(&self.radar).radars_at(t_ref) } else { Vec::new() };
         let map = read(&self.map).clone();
         let t1 = Instant::now();
         // --- motion compensation ----------------------------------------------------------
@@ -362,7 +395,52 @@ impl Pipeline {
             },
         );
         let t3 = Instant::now();
+        // --- what was missing ---------------------------------------------------------------
+        let stale_us = us(cfg.radar.stale_after_s);
+        let radars: Vec<RadarStatus> = radars_known
+            .iter()
+            .map(|&(id, newest)| RadarStatus { sensor_id: id, newest_us: newest, stale: newest.is_none_or(|n| t_ref - n > stale_us) })
+            .collect();
+        let newest_pose = poses.span().map(|s| s.1).unwrap_or(t_ref);
+        let latest_needed = slots
+            .iter()
+            .flatten()
+            .map(|s| s.timestamp_us)
+            .chain(radar_frames.iter().flatten().map(|f| f.timestamp_us))
+            .fold(t_ref, i64::max);
+        let pose_extrapolated_us = (latest_needed - newest_pose).max(0);
+        let mut flags = 0u32;
+        if cfg.radar.enabled && sensors.is_empty() {
+            flags |= degraded::NO_RADAR;
+        }
+        if radars.iter().any(|r| r.stale) {
+            flags |= degraded::RADAR_STALE;
+        }
+        if slots.iter().any(|s| s.is_none()) {
+            flags |= degraded::LIDAR_SLOTS_MISSING;
+        }
+        if map.is_none() {
+            flags |= degraded::NO_MAP;
+        }
+        if pose_extrapolated_us > 0 {
+            flags |= degraded::POSE_EXTRAPOLATED;
+        }
+        self.newest_ref_us.fetch_max(t_ref, Ordering::Relaxed);
+        if flags != 0 {
+            log::warn(("degraded", flags as u64), || {
+                let stale: Vec<String> = radars.iter().filter(|r| r.stale).map(|r| r.sensor_id.to_string()).collect();
+                let missing = slots.iter().filter(|s| s.is_none()).count();
+                format!(
+                    "degraded inputs at {t_ref} µs: {} (radars present {:?}, stale {:?}; lidar slots missing {missing} of {}; pose extrapolated {pose_extrapolated_us} µs)",
+                    degraded::describe(flags),
+                    sensors,
+                    stale,
+                    slots.len()
+                )
+            });
+        }
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        let cells_associated = graph.cells_associated;
         Ok(BevInputs {
             lidar: occ,
             radar: graph,
@@ -376,6 +454,11 @@ impl Pipeline {
                 radar_sensors: sensors,
                 lidar_offset_us: t_ref - ref_sweep.timestamp_us,
                 map_present: map.is_some(),
+                lidar_points_skipped: slots.iter().map(|s| s.as_ref().map_or(0, |s| s.skipped_non_finite)).collect(),
+                radar_cells_associated: cells_associated,
+                radars,
+                pose_extrapolated_us,
+                degraded: flags,
                 timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2), features_ms: ms(t2, t3) },
             },
         })

@@ -186,6 +186,8 @@ pub struct LidarSweep {
     pub extrinsic: Pose,
     /// Points in the sensor frame; `value` is intensity.
     pub points: Points,
+    /// Points skipped for a non-finite field (only with `lidar.skip_non_finite`).
+    pub skipped_non_finite: usize,
 }
 
 impl LidarSweep {
@@ -204,8 +206,16 @@ impl LidarSweep {
         layout.validate(&LIDAR_FIELDS, "lidar layout")?;
         check_bytes(layout, bytes, count, what)?;
         let mut pts = Points::with_capacity(count);
+        let mut skipped = 0usize;
         for i in 0..count {
             let b = i * layout.stride;
+            if cfg.lidar.skip_non_finite {
+                let f = [layout.read(bytes, b, 0), layout.read(bytes, b, 1), layout.read(bytes, b, 2), layout.read(bytes, b, 3)];
+                if f.iter().flatten().any(|v| !v.is_finite()) {
+                    skipped += 1;
+                    continue;
+                }
+            }
             let x = finite(layout.read(bytes, b, 0).unwrap(), what, i, "x")?;
             let y = finite(layout.read(bytes, b, 1).unwrap(), what, i, "y")?;
             let z = finite(layout.read(bytes, b, 2).unwrap(), what, i, "z")?;
@@ -215,7 +225,7 @@ impl LidarSweep {
             pts.z.push(z as f32);
             pts.value.push(v as f32);
         }
-        Ok(LidarSweep { timestamp_us, extrinsic, points: pts })
+        Ok(LidarSweep { timestamp_us, extrinsic, points: pts, skipped_non_finite: skipped })
     }
 }
 
@@ -237,7 +247,8 @@ pub struct RadarFrame {
 }
 
 impl RadarFrame {
-    /// Decodes and validates a frame from raw bytes.
+    /// Decodes and validates a frame from raw bytes. A frame with zero detections is valid (a
+    /// radar cycle that saw nothing: the radar is alive, see `radar.stale_after_s`).
     #[allow(clippy::too_many_arguments)]
     pub fn decode(
         cfg: &Config,
@@ -251,7 +262,9 @@ impl RadarFrame {
     ) -> Result<Self> {
         let what = format!("radar frame (sensor {sensor_id})");
         let extrinsic = pose_from_col_major(extrinsic, &format!("radar {sensor_id} extrinsic"))?;
-        check_count(count, cfg.radar.max_points_per_frame, &what)?;
+        if count > 0 {
+            check_count(count, cfg.radar.max_points_per_frame, &what)?;
+        }
         layout.validate(&RADAR_FIELDS, "radar layout")?;
         check_bytes(layout, bytes, count, &what)?;
         let mut pts = Points::with_capacity(count);

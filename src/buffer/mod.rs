@@ -9,7 +9,7 @@ mod poses;
 mod sensors;
 
 pub use poses::{EgoMotion, PoseBuffer};
-pub use sensors::{LidarBuffer, RadarBuffer, StoredLidar, StoredRadar};
+pub use sensors::{LidarBuffer, MAX_RADARS, RadarBuffer, StoredLidar, StoredRadar};
 
 /// Seconds → microseconds.
 pub fn us(s: f64) -> i64 {

@@ -96,8 +96,10 @@ impl PoseBuffer {
         };
         if !self.covers(t) {
             return Err(Error::PoseNotCovered(format!(
-                "time {t} µs is outside the pose history [{first}, {last}] µs (extrapolation limit {} µs)",
-                self.max_extrapolation_us
+                "time {t} µs is outside the pose history [{first}, {last}] µs (extrapolation limit {} µs; the history keeps poses {} s before the newest one, buffer.pose_history_s, and at most {} poses, buffer.max_poses)",
+                self.max_extrapolation_us,
+                self.retention_us as f64 / 1e6,
+                self.max_poses
             )));
         }
         // Index of the first pose with timestamp > t.

@@ -18,6 +18,8 @@ pub struct StoredLidar {
     pub points: Points,
     /// Vehicle → world at capture, as known at push time (possibly extrapolated).
     pub pose_at_push: Pose,
+    /// Points skipped at decoding for a non-finite field (`lidar.skip_non_finite`).
+    pub skipped_non_finite: usize,
 }
 
 impl StoredLidar {
@@ -31,7 +33,7 @@ impl StoredLidar {
             p.y[i] = e[1][0] * x + e[1][1] * y + e[1][2] * z + e[1][3];
             p.z[i] = e[2][0] * x + e[2][1] * y + e[2][2] * z + e[2][3];
         }
-        StoredLidar { timestamp_us: s.timestamp_us, points: p, pose_at_push }
+        StoredLidar { timestamp_us: s.timestamp_us, points: p, pose_at_push, skipped_non_finite: s.skipped_non_finite }
     }
 }
 
@@ -154,11 +156,16 @@ impl LidarBuffer {
     }
 }
 
+/// Most distinct radar sensor ids one context accepts; a frame from one more radar is refused
+/// with `InvalidArgument`.
+pub const MAX_RADARS: usize = 64;
+
 /// Radar frames from all sensors, sorted by time, bounded by the history window and limits.
 #[derive(Debug, Clone)]
 pub struct RadarBuffer {
     frames: VecDeque<Arc<StoredRadar>>,
     last_per_sensor: HashMap<u32, i64>,
+    first_per_sensor: HashMap<u32, i64>,
     retention_us: i64,
     max_frames: usize,
     max_sensors: usize,
@@ -170,9 +177,10 @@ impl RadarBuffer {
         RadarBuffer {
             frames: VecDeque::new(),
             last_per_sensor: HashMap::new(),
+            first_per_sensor: HashMap::new(),
             retention_us: super::us(retention_s),
             max_frames: max_frames.max(1),
-            max_sensors: 64,
+            max_sensors: MAX_RADARS,
         }
     }
 
@@ -192,6 +200,7 @@ impl RadarBuffer {
     pub fn push(&mut self, f: StoredRadar) -> Result<()> {
         self.check_append(f.sensor_id, f.timestamp_us)?;
         self.last_per_sensor.insert(f.sensor_id, f.timestamp_us);
+        self.first_per_sensor.entry(f.sensor_id).or_insert(f.timestamp_us);
         let t = f.timestamp_us;
         let i = self.frames.partition_point(|g| g.timestamp_us <= t);
         self.frames.insert(i, Arc::new(f));
@@ -214,6 +223,28 @@ impl RadarBuffer {
         self.frames.is_empty()
     }
 
+    /// Every radar whose first frame is at or before `t`, by id, with the timestamp of its newest
+    /// frame at or before `t` (`None` when that frame is no longer held: older than the retention).
+    pub fn radars_at(&self, t: i64) -> Vec<(u32, Option<i64>)> {
+        let mut out: Vec<(u32, Option<i64>)> = self
+            .first_per_sensor
+            .iter()
+            .filter(|(_, first)| **first <= t)
+            .map(|(&id, _)| {
+                let last = self.last_per_sensor[&id];
+                let newest = if last <= t {
+                    Some(last)
+                } else {
+                    let b = self.frames.partition_point(|g| g.timestamp_us <= t);
+                    self.frames.range(..b).rev().find(|g| g.sensor_id == id).map(|g| g.timestamp_us)
+                };
+                (id, newest)
+            })
+            .collect();
+        out.sort_unstable_by_key(|r| r.0);
+        out
+    }
+
     /// Frames with `from < t ≤ to`, in time order.
     pub fn window(&self, from: i64, to: i64) -> Vec<Arc<StoredRadar>> {
         let a = self.frames.partition_point(|g| g.timestamp_us <= from);
@@ -228,7 +259,7 @@ mod tests {
     use crate::geometry::pose_xy_yaw;
 
     fn lidar(t: i64) -> StoredLidar {
-        StoredLidar { timestamp_us: t, points: Points { x: vec![1.0], y: vec![0.0], z: vec![0.0], value: vec![0.0] }, pose_at_push: pose_xy_yaw(0.0, 0.0, 0.0) }
+        StoredLidar { timestamp_us: t, points: Points { x: vec![1.0], y: vec![0.0], z: vec![0.0], value: vec![0.0] }, pose_at_push: pose_xy_yaw(0.0, 0.0, 0.0), skipped_non_finite: 0 }
     }
 
     fn radar(sensor: u32, t: i64) -> StoredRadar {

@@ -80,9 +80,9 @@ mod tests {
 
     #[test]
     fn known_point_lands_in_known_cell_and_bin() {
-        let cfg = Config::compact(); // x, y ∈ [−40, 40) at 0.4 m; z ∈ [−2, 4) at 1 m
+        let cfg = Config::compact(); // x, y ∈ [−40, 40) at 0.4 m; z ∈ [−1.7, 4.3) at 1 m
         // (10.5, −3.3, 1.5): col = (10.5 + 40)/0.4 = 126.25 → 126; row = (−3.3 + 40)/0.4 = 91.75 → 91;
-        // bin = (1.5 + 2)/1 = 3.5 → 3.
+        // bin = (1.5 + 1.7)/1 = 3.2 → 3.
         let pts = Points { x: vec![10.5, 100.0], y: vec![-3.3, 0.0], z: vec![1.5, 0.0], value: vec![0.0, 0.0] };
         let id = pose_xy_yaw(0.0, 0.0, 0.0);
         let (t, counts) = voxelize(&cfg, &[Some((&pts, id)), None]);
@@ -99,11 +99,11 @@ mod tests {
         let pts = Points {
             x: vec![-40.0, 40.0, 0.0, 0.0],
             y: vec![-40.0, 0.0, 0.0, 0.0],
-            z: vec![-2.0, 0.0, 4.0, -2.01],
+            z: vec![-1.7, 0.0, 4.3, -1.71],
             value: vec![0.0; 4],
         };
         let (t, counts) = voxelize(&cfg, &[Some((&pts, pose_xy_yaw(0.0, 0.0, 0.0)))]);
-        assert_eq!(counts, vec![1]); // only the (−40, −40, −2) corner is inside
+        assert_eq!(counts, vec![1]); // only the (−40, −40, −1.7) corner is inside
         assert_eq!(t.data[0], 1.0);
     }
 }

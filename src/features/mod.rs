@@ -22,6 +22,45 @@ pub struct StageTimings {
     pub features_ms: f64,
 }
 
+/// Bits of [`InputsInfo::degraded`]: what was missing from a set of inputs (0: nothing).
+pub mod degraded {
+    /// Radar is enabled but no radar frame (of any radar, empty frames included) has a timestamp
+    /// in the radar history `(t_ref − radar.history_s, t_ref]`. The radar model still runs (on
+    /// no points).
+    pub const NO_RADAR: u32 = 1 << 0;
+    /// A radar known at the reference time (its first frame is at or before it) is stale: its
+    /// newest frame at or before `t_ref` is more than `radar.stale_after_s` older than `t_ref`.
+    pub const RADAR_STALE: u32 = 1 << 1;
+    /// At least one lidar slot found no sweep near its target time (slot 0 always has one).
+    pub const LIDAR_SLOTS_MISSING: u32 = 1 << 2;
+    /// No map raster has been set.
+    pub const NO_MAP: u32 = 1 << 3;
+    /// The reference time, or the timestamp of a lidar sweep or radar frame used, is after the
+    /// newest pose held: its pose was extrapolated (up to `buffer.max_pose_extrapolation_s`).
+    pub const POSE_EXTRAPOLATED: u32 = 1 << 4;
+    /// Every flag.
+    pub const ALL: u32 = NO_RADAR | RADAR_STALE | LIDAR_SLOTS_MISSING | NO_MAP | POSE_EXTRAPOLATED;
+
+    /// The names of the flags set in `bits`, e.g. "no radar, no map".
+    pub fn describe(bits: u32) -> String {
+        let names = [(NO_RADAR, "no radar"), (RADAR_STALE, "radar stale"), (LIDAR_SLOTS_MISSING, "lidar slots missing"), (NO_MAP, "no map"), (POSE_EXTRAPOLATED, "pose extrapolated")];
+        let v: Vec<&str> = names.iter().filter(|(b, _)| bits & b != 0).map(|(_, n)| *n).collect();
+        v.join(", ")
+    }
+}
+
+/// One radar known to the context at a reference time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RadarStatus {
+    /// The radar's sensor id.
+    pub sensor_id: u32,
+    /// Timestamp of its newest frame at or before the reference time, µs (`None`: no longer held,
+    /// older than the buffers' retention).
+    pub newest_us: Option<i64>,
+    /// True when it is stale (see [`degraded::RADAR_STALE`]).
+    pub stale: bool,
+}
+
 /// What went into one set of inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputsInfo {
@@ -33,13 +72,25 @@ pub struct InputsInfo {
     pub lidar_points_in_grid: Vec<usize>,
     /// Per radar sweep, the number of detections (all radars) in its interval.
     pub radar_points_per_sweep: Vec<usize>,
-    /// Distinct radar sensor ids that contributed.
+    /// Distinct radar sensor ids with a frame (zero detections included) in the radar history.
     pub radar_sensors: Vec<u32>,
     /// Reference time minus the reference lidar sweep's timestamp, µs (the lidar–radar pairing
     /// offset: radar sweeps end at the reference time).
     pub lidar_offset_us: i64,
     /// True when a map was set.
     pub map_present: bool,
+    /// Per lidar slot, the points its sweep lost at decoding to a non-finite field (with
+    /// `lidar.skip_non_finite`; 0 for empty slots).
+    pub lidar_points_skipped: Vec<usize>,
+    /// (sweep, cell) pairs with at least one associated radar point.
+    pub radar_cells_associated: usize,
+    /// Every radar known at the reference time, by id, with its newest frame and staleness.
+    pub radars: Vec<RadarStatus>,
+    /// How far past the newest pose the latest time whose pose was needed lies, µs (0 when
+    /// nothing was extrapolated).
+    pub pose_extrapolated_us: i64,
+    /// Bit set of [`degraded`] flags: what was missing (0 when nothing).
+    pub degraded: u32,
     /// Stage timings.
     pub timings: StageTimings,
 }

@@ -102,7 +102,9 @@ pub extern "C" fn liranet_context_create(
         }
         let ctx = Arc::new(Context { pipeline, last_error: Mutex::new(String::new()) });
         let id = NEXT_HANDLE.fetch_add(16, Ordering::Relaxed);
+        let name = ctx.pipeline.config().name.clone();
         registry().insert(id, ctx);
+        crate::log::info(("context", 0), || format!("context {id:#x} created (config {name:?})"));
         // SAFETY: checked non-NULL above.
         unsafe { *out_ctx = std::ptr::without_provenance_mut(id) };
         Ok(())
@@ -117,12 +119,16 @@ pub extern "C" fn liranet_context_destroy(ctx: *mut liranet_context) -> liranet_
     if ctx.is_null() {
         return liranet_status::LIRANET_STATUS_OK;
     }
-    guard(None, || {
+    let s = guard(None, || {
         registry()
             .remove(&(ctx as usize))
             .map(|_| ())
             .ok_or_else(|| Error::InvalidContext(format!("liranet_context_destroy: ctx {ctx:p} is not a live context (destroyed twice?)")))
-    })
+    });
+    if s == liranet_status::LIRANET_STATUS_OK {
+        crate::log::info(("context", 1), || format!("context {:#x} destroyed", ctx as usize));
+    }
+    super::log_failure("liranet_context_destroy", s)
 }
 
 /// Copies the context's last error message into `buf` (`capacity` bytes, NUL-terminated,

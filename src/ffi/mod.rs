@@ -3,7 +3,8 @@
 //!
 //! One file per exported type family (after rustls-ffi): [`status`] (status codes, messages,
 //! version), [`context`] (create / destroy / errors / config), [`push`] (sensor streams and the
-//! map), [`inputs`] (the BEV tensors for a reference time).
+//! map), [`inputs`] (the BEV tensors for a reference time), [`run`] (inference and results),
+//! [`log`] (the host's log callback).
 //!
 //! Handles: `liranet_context*` values are opaque ids looked up in a registry, never dereferenced,
 //! so a destroyed or forged handle is detected and answered with `LIRANET_STATUS_INVALID_CONTEXT`
@@ -12,6 +13,7 @@
 
 pub mod context;
 pub mod inputs;
+pub mod log;
 pub mod push;
 pub mod run;
 pub mod status;
@@ -75,17 +77,40 @@ where
 }
 
 /// Runs an entry point that first needs a context: resolves the handle, then runs `f` in the
-/// panic boundary with the context's error slot.
-pub(crate) fn with_context<F>(handle: *const context::liranet_context, what: &str, f: F) -> liranet_status
+/// panic boundary with the context's error slot. A failure is logged (see [`log_failure`]).
+pub(crate) fn with_context<F>(handle: *const context::liranet_context, what: &'static str, f: F) -> liranet_status
 where
     F: FnOnce(&Arc<Context>) -> Result<(), Error>,
 {
     let ctx = match catch_unwind(|| context::lookup(handle, what)) {
         Ok(Ok(c)) => c,
-        Ok(Err(e)) => return guard(None, || Err(e)),
-        Err(_) => return guard(None, || Err(Error::Internal("panic while resolving the context handle".into()))),
+        Ok(Err(e)) => return log_failure(what, guard(None, || Err(e))),
+        Err(_) => return log_failure(what, guard(None, || Err(Error::Internal("panic while resolving the context handle".into())))),
     };
-    guard(Some(&ctx), || f(&ctx))
+    log_failure(what, guard(Some(&ctx), || f(&ctx)))
+}
+
+/// Logs a failed entry point (rate-limited per entry point and status): a refused sensor frame
+/// is a warning — "out of order" for a non-monotonic or duplicate timestamp, "dropped"
+/// otherwise — and any other failure an error. Returns `status`.
+pub(crate) fn log_failure(what: &'static str, status: liranet_status) -> liranet_status {
+    use crate::log::{Level, emit};
+    use liranet_status::*;
+    if status == LIRANET_STATUS_OK {
+        return status;
+    }
+    let push = what.starts_with("liranet_push_");
+    let order = matches!(status, LIRANET_STATUS_NON_MONOTONIC_TIMESTAMP | LIRANET_STATUS_DUPLICATE_TIMESTAMP);
+    let (level, class) = match (push, order) {
+        (true, true) => (Level::Warn, "frame out of order, dropped"),
+        (true, false) => (Level::Warn, "frame dropped"),
+        _ => (Level::Error, "failed"),
+    };
+    emit(level, (what, status as u64), || {
+        let msg = LAST_ERROR.with(|e| e.borrow().to_string_lossy().into_owned());
+        format!("{what}: {class} ({}): {msg}", status::status_name(status))
+    });
+    status
 }
 
 /// NULL check for a pointer argument.

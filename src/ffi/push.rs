@@ -30,7 +30,8 @@ pub const LIRANET_MAP_CHW: u32 = 1;
 /// Timestamps (µs) beyond ±this are refused with `LIRANET_STATUS_INVALID_ARGUMENT` (2^60).
 pub const LIRANET_MAX_ABS_TIMESTAMP_US: i64 = 1_152_921_504_606_846_976;
 
-/// Largest accepted point stride in bytes.
+/// Largest accepted point stride in bytes; a larger one is refused with
+/// `LIRANET_STATUS_BAD_LAYOUT`.
 pub const LIRANET_MAX_STRIDE: u32 = 4096;
 
 /// Byte layout of a lidar point record. Offsets are in bytes from the start of a record;
@@ -94,7 +95,10 @@ pub struct liranet_lidar_sweep {
 }
 
 /// One radar frame: one sensor's detections at one time. Each `sensor_id` is its own stream with
-/// strictly increasing timestamps; streams of different radars may interleave freely.
+/// strictly increasing timestamps; streams of different radars may interleave freely. At most
+/// `LIRANET_MAX_RADARS` (64) distinct ids per context. A frame with `num_points` 0 (and `points`
+/// then may be NULL) is valid: a radar cycle that saw nothing, which keeps the radar from being
+/// reported stale.
 #[repr(C)]
 #[allow(non_camel_case_types)]
 #[derive(Debug, Clone, Copy)]
@@ -107,7 +111,8 @@ pub struct liranet_radar_frame {
     pub flags: u32,
     /// Sensor → vehicle, column-major 4×4.
     pub extrinsic: [f64; 16],
-    /// Detection records in the sensor frame (read during the call only).
+    /// Detection records in the sensor frame (read during the call only); may be NULL when
+    /// `num_points` is 0.
     pub points: *const c_void,
     /// Number of records.
     pub num_points: usize,
@@ -243,7 +248,10 @@ fn check_count(points: *const c_void, n: usize, max: usize, what: &str) -> Resul
 }
 
 /// Pushes a lidar sweep. The pose history must cover `timestamp_us` (push poses first; up to
-/// `buffer.max_pose_extrapolation_s` past the newest pose is accepted).
+/// `buffer.max_pose_extrapolation_s` past the newest pose is accepted). A point with a NaN or
+/// infinite field refuses the sweep with `LIRANET_STATUS_NON_FINITE`, unless the config sets
+/// `lidar.skip_non_finite` (then such points are skipped and counted in the inputs info's
+/// `lidar_points_skipped`).
 #[unsafe(no_mangle)]
 pub extern "C" fn liranet_push_lidar(ctx: *mut liranet_context, sweep: *const liranet_lidar_sweep) -> liranet_status {
     with_context(ctx, "liranet_push_lidar", |c| {
@@ -260,7 +268,8 @@ pub extern "C" fn liranet_push_lidar(ctx: *mut liranet_context, sweep: *const li
     })
 }
 
-/// Pushes a radar frame. The pose history must cover `timestamp_us`.
+/// Pushes a radar frame. The pose history must cover `timestamp_us`. Zero detections are
+/// accepted (see `liranet_radar_frame`).
 #[unsafe(no_mangle)]
 pub extern "C" fn liranet_push_radar(ctx: *mut liranet_context, frame: *const liranet_radar_frame) -> liranet_status {
     with_context(ctx, "liranet_push_radar", |c| {
@@ -273,9 +282,13 @@ pub extern "C" fn liranet_push_radar(ctx: *mut liranet_context, frame: *const li
             return Err(Error::InvalidArgument(format!("liranet_push_radar: unknown flags 0x{:x}", f.flags)));
         }
         layout.validate(&crate::sensors::RADAR_FIELDS, "radar layout")?;
-        check_count(f.points, f.num_points, cfg.radar.max_points_per_frame, &format!("radar frame (sensor {})", f.sensor_id))?;
-        // SAFETY: as for lidar.
-        let bytes = unsafe { point_bytes(f.points, f.num_points, &layout) };
+        let bytes: &[u8] = if f.num_points == 0 {
+            &[]
+        } else {
+            check_count(f.points, f.num_points, cfg.radar.max_points_per_frame, &format!("radar frame (sensor {})", f.sensor_id))?;
+            // SAFETY: as for lidar.
+            unsafe { point_bytes(f.points, f.num_points, &layout) }
+        };
         c.pipeline.push_radar_bytes(f.timestamp_us, f.sensor_id, &f.extrinsic, bytes, f.num_points, &layout, f.flags & LIRANET_RADAR_COMPENSATED != 0)
     })
 }

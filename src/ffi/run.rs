@@ -5,6 +5,7 @@ use crate::error::Error;
 use crate::pipeline::RunOutput;
 
 use super::context::liranet_context;
+use super::inputs::{info_to_c, liranet_inputs_info};
 use super::status::liranet_status;
 use super::{guard, non_null, with_context};
 
@@ -71,7 +72,10 @@ pub struct liranet_timings {
 
 /// Runs buffers → features → network → decode for `t_ref_us` and returns the result in
 /// `*out_result` (NULL on failure). A context created without weights answers
-/// `LIRANET_STATUS_NO_MODEL`.
+/// `LIRANET_STATUS_NO_MODEL`; no lidar sweep near `t_ref_us`, `LIRANET_STATUS_NO_DATA`. With
+/// radar, older lidar slots or the map missing the run still happens (the radar model runs on
+/// no points) and `liranet_result_get_info` reports it in `degraded`. Objects scoring below the
+/// config's `detection.score_threshold` (default 0.1) are not returned.
 #[unsafe(no_mangle)]
 pub extern "C" fn liranet_run(ctx: *mut liranet_context, t_ref_us: i64, out_result: *mut *mut liranet_result) -> liranet_status {
     with_context(ctx, "liranet_run", |c| {
@@ -155,6 +159,22 @@ pub extern "C" fn liranet_result_get_mode(
             // SAFETY: k < len ≤ capacity; the caller promises `capacity` writable elements.
             unsafe { *out_waypoints.add(k) = liranet_waypoint { t: w.t, x: w.x, y: w.y, sigma_x: w.sigma_x, sigma_y: w.sigma_y } };
         }
+        Ok(())
+    })
+}
+
+/// Fills `*out` with what went into the run — the same summary `liranet_inputs_get_info` gives
+/// for `liranet_compute_inputs` at that reference time: lidar slots present, radars known with
+/// their newest frame and staleness, map present, pose extrapolation, the `degraded` flags.
+/// `*out` is a copy; it stays valid after the result is destroyed. Any thread.
+#[unsafe(no_mangle)]
+pub extern "C" fn liranet_result_get_info(result: *const liranet_result, out: *mut liranet_inputs_info) -> liranet_status {
+    guard(None, || {
+        let r = get(result, "liranet_result_get_info")?;
+        non_null(out, "liranet_result_get_info: out")?;
+        let info = info_to_c(&r.info);
+        // SAFETY: non-NULL; the caller promises a writable struct.
+        unsafe { *out = info };
         Ok(())
     })
 }

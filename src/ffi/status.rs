@@ -13,42 +13,55 @@ use crate::error::Error;
 pub enum liranet_status {
     /// Success.
     LIRANET_STATUS_OK = 0,
-    /// A required pointer argument was NULL.
+    /// A required pointer argument was NULL — including a NULL `ctx` (a non-NULL handle that is
+    /// not a live context is `LIRANET_STATUS_INVALID_CONTEXT`), and NULL `points` with
+    /// `num_points` > 0.
     LIRANET_STATUS_NULL_POINTER = 1,
-    /// An argument is invalid in a way no more specific code covers (bad enum value, tensor id,
-    /// point buffer shorter than its count, detection at the sensor origin, too many radars, a
-    /// timestamp beyond ±2^60 µs).
+    /// An argument is invalid in a way no more specific code covers: unknown radar flags, unknown
+    /// tensor id, an object or mode index out of range, a detection at the sensor origin, a
+    /// radar sensor id beyond the `LIRANET_MAX_RADARS` (64) distinct radars a context accepts, a
+    /// timestamp beyond ±2^60 µs, an unknown log level, a log rate-limit window of 0 ms.
     LIRANET_STATUS_INVALID_ARGUMENT = 2,
-    /// The config is not valid JSON or does not match the config schema (unknown or missing field).
+    /// The config is not UTF-8, not valid JSON, or does not match the config schema (unknown or
+    /// missing field, wrong type).
     LIRANET_STATUS_CONFIG_PARSE = 3,
     /// The config parsed, but a field holds an invalid value (the message names the field).
     LIRANET_STATUS_CONFIG_INVALID = 4,
     /// A coordinate, pose entry or value is NaN or infinite.
     LIRANET_STATUS_NON_FINITE = 5,
-    /// A point buffer with zero points.
+    /// A lidar sweep with zero points (a radar frame with zero detections is valid).
     LIRANET_STATUS_EMPTY_INPUT = 6,
-    /// More points than the configured limit.
+    /// More points than the configured limit (`lidar.max_points_per_sweep`,
+    /// `radar.max_points_per_frame`).
     LIRANET_STATUS_TOO_MANY_POINTS = 7,
-    /// The point layout is impossible: stride smaller than a field needs, overlapping or missing
-    /// required fields, unknown scalar type.
+    /// The point layout is impossible: stride 0, above `LIRANET_MAX_STRIDE` (4096) or smaller than
+    /// a field needs, overlapping, misaligned or missing required fields, a negative offset other
+    /// than -1, unknown scalar type.
     LIRANET_STATUS_BAD_LAYOUT = 8,
     /// A timestamp older than the newest already held for the same stream.
     LIRANET_STATUS_NON_MONOTONIC_TIMESTAMP = 9,
     /// A timestamp equal to one already held for the same stream.
     LIRANET_STATUS_DUPLICATE_TIMESTAMP = 10,
-    /// The pose history does not cover the frame's timestamp (or the reference time).
+    /// The pose history does not cover the frame's timestamp (or the reference time): before the
+    /// oldest pose held (the history keeps `buffer.pose_history_s`, by default 1.6 s, and at most
+    /// `buffer.max_poses` poses) or more than `buffer.max_pose_extrapolation_s` after the newest.
     LIRANET_STATUS_POSE_NOT_COVERED = 11,
     /// A pose or extrinsic is not a rigid transform (e.g. row-major, scaled, reflected).
     LIRANET_STATUS_INVALID_POSE = 12,
-    /// The map raster is malformed: zero width or height, bad resolution, too large.
+    /// The map raster is malformed: unknown dtype or layout, zero width or height, more than
+    /// `map.max_pixels` pixels, `meters_per_pixel` not finite and > 0, `data_bytes` shorter than
+    /// the raster. (A NULL `data` is `LIRANET_STATUS_NULL_POINTER`; a non-finite f32 pixel or
+    /// pose entry `LIRANET_STATUS_NON_FINITE`; a non-rigid pose `LIRANET_STATUS_INVALID_POSE`.)
     LIRANET_STATUS_INVALID_MAP = 13,
     /// The map raster's channel count differs from the config's `map.channels`.
     LIRANET_STATUS_MAP_CHANNEL_MISMATCH = 14,
-    /// The context handle is not a live context (destroyed, or never created).
+    /// The (non-NULL) context handle is not a live context (destroyed, or never created).
     LIRANET_STATUS_INVALID_CONTEXT = 15,
     /// No lidar sweep near the reference time.
     LIRANET_STATUS_NO_DATA = 16,
-    /// The weights file cannot be read or does not match the config.
+    /// The weights file cannot be read, is corrupt (truncated, bad header length or header, a
+    /// tensor of another dtype than F32, a non-finite value, a tensor missing or unexpected, a
+    /// wrong shape) or does not match the config; the message says which.
     LIRANET_STATUS_WEIGHTS = 17,
     /// A run was requested on a context without model weights.
     LIRANET_STATUS_NO_MODEL = 18,
@@ -86,6 +99,13 @@ pub fn from_error(e: &Error) -> liranet_status {
         Error::Internal(_) => LIRANET_STATUS_INTERNAL,
         Error::DeviceUnavailable(_) => LIRANET_STATUS_DEVICE_UNAVAILABLE,
     }
+}
+
+/// The description of a status, as a Rust string.
+pub(crate) fn status_name(s: liranet_status) -> &'static str {
+    // SAFETY: liranet_status_str returns a static NUL-terminated ASCII string.
+    let p = liranet_status_str(s as i32);
+    unsafe { std::ffi::CStr::from_ptr(p) }.to_str().unwrap_or("?")
 }
 
 /// A static, NUL-terminated description of a status code ("unknown status" for other values).

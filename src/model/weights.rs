@@ -27,10 +27,14 @@ impl LiRaNetConfig {
 /// prediction), as JSON; buffer limits, device and name may differ freely.
 fn model_relevant(cfg: &RuntimeConfig) -> serde_json::Value {
     let mut v = serde_json::to_value(cfg).expect("config serialises");
-    for k in ["name", "device", "buffer"] {
+    for k in ["name", "device", "buffer", "detection"] {
         v.as_object_mut().unwrap().remove(k);
     }
-    for (section, keys) in [("lidar", &["max_points_per_sweep"][..]), ("radar", &["max_points_per_frame", "max_points_per_sweep"][..]), ("map", &["max_pixels"][..])] {
+    for (section, keys) in [
+        ("lidar", &["max_points_per_sweep", "skip_non_finite"][..]),
+        ("radar", &["max_points_per_frame", "max_points_per_sweep", "stale_after_s"][..]),
+        ("map", &["max_pixels"][..]),
+    ] {
         for k in keys {
             v[section].as_object_mut().unwrap().remove(*k);
         }
@@ -70,28 +74,73 @@ pub fn load(path: &std::path::Path, cfg: &RuntimeConfig, device: &Device) -> Res
     load_bytes(bytes, &path.display().to_string(), cfg, device)
 }
 
-/// As [`load`], from bytes; `what` names the source in messages.
-pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Device) -> Result<(LiRaNet, LiRaNetConfig)> {
-    let (trained, net_cfg) = configs_of(&bytes, what)?;
-    let mut diffs = Vec::new();
-    differences(&model_relevant(&trained), &model_relevant(cfg), "", &mut diffs);
-    if !diffs.is_empty() {
-        return Err(Error::Weights(format!("{what}: trained for another config: {}", diffs.join("; "))));
+/// Largest JSON header accepted, bytes (safetensors' own limit).
+const MAX_HEADER_BYTES: u64 = 100 << 20;
+
+/// Checks the safetensors container before anything reads it, each fault with its own message:
+/// a file too short for the header length, a header length of 0 or beyond the limit, a header
+/// cut off by the end of the file, a header that is not JSON, a tensor entry without dtype,
+/// shape or offsets, a tensor of another dtype than F32, a tensor whose bytes lie past the end
+/// of the file, offsets that do not hold the shape, and any NaN or infinite value.
+fn check_container(bytes: &[u8], what: &str) -> Result<()> {
+    let bad = |m: String| Error::Weights(format!("{what}: {m}"));
+    if bytes.len() < 8 {
+        return Err(bad(format!("truncated file: {} bytes, a safetensors file starts with an 8-byte header length", bytes.len())));
     }
+    let n = u64::from_le_bytes(bytes[..8].try_into().unwrap());
+    let after = (bytes.len() - 8) as u64;
+    if n < 2 || n > MAX_HEADER_BYTES {
+        return Err(bad(format!("bad header length {n}: a safetensors JSON header has 2 to {MAX_HEADER_BYTES} bytes")));
+    }
+    if n > after {
+        return Err(bad(format!("truncated file: the header length says {n} bytes of JSON header, only {after} bytes follow it")));
+    }
+    let n = n as usize;
+    let header: serde_json::Value = serde_json::from_slice(&bytes[8..8 + n]).map_err(|e| bad(format!("bad header: the {n}-byte header is not valid JSON ({e})")))?;
+    let obj = header.as_object().ok_or_else(|| bad("bad header: not a JSON object".into()))?;
+    let data = &bytes[8 + n..];
+    for (name, t) in obj.iter().filter(|(k, _)| k.as_str() != "__metadata__") {
+        let dtype = t.get("dtype").and_then(|d| d.as_str()).ok_or_else(|| bad(format!("bad header: tensor {name} has no dtype")))?;
+        let shape: Option<Vec<u64>> = t.get("shape").and_then(|s| s.as_array()).and_then(|a| a.iter().map(|d| d.as_u64()).collect());
+        let shape = shape.ok_or_else(|| bad(format!("bad header: tensor {name} has no valid shape")))?;
+        let offs: Option<Vec<u64>> = t.get("data_offsets").and_then(|s| s.as_array()).and_then(|a| a.iter().map(|d| d.as_u64()).collect());
+        let [a, b] = offs.as_deref().and_then(|o| <[u64; 2]>::try_from(o).ok()).ok_or_else(|| bad(format!("bad header: tensor {name} has no valid data_offsets")))?;
+        if dtype != "F32" {
+            return Err(bad(format!("wrong dtype: tensor {name} is {dtype}, liranet weights are F32")));
+        }
+        if b > data.len() as u64 {
+            return Err(bad(format!("truncated file: tensor {name} needs bytes [{a}, {b}) of the data section, which holds {} bytes", data.len())));
+        }
+        let elems = shape.iter().try_fold(1u64, |acc, d| acc.checked_mul(*d));
+        if a > b || elems.and_then(|e| e.checked_mul(4)) != Some(b - a) {
+            return Err(bad(format!("bad header: tensor {name}: data_offsets [{a}, {b}) do not hold the {shape:?} F32 values of its shape")));
+        }
+        for (i, c) in data[a as usize..b as usize].chunks_exact(4).enumerate() {
+            let v = f32::from_le_bytes(c.try_into().unwrap());
+            if !v.is_finite() {
+                return Err(bad(format!("non-finite value: tensor {name} element {i} is {v}")));
+            }
+        }
+    }
+    safetensors::SafeTensors::deserialize(bytes).map_err(|e| bad(format!("bad header: {e:?}")))?;
+    Ok(())
+}
+
+/// As [`load`], from bytes; `what` names the source in messages. Checks, in order: the container
+/// (see `check_container`), the metadata, the tensors against the file's own network config
+/// (missing, unexpected, shapes), then the file's runtime config against `cfg`.
+pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Device) -> Result<(LiRaNet, LiRaNetConfig)> {
+    check_container(&bytes, what)?;
+    let (trained, net_cfg) = configs_of(&bytes, what)?;
     if let Some(k) = net_cfg.scale_calibration {
         if !k.iter().all(|v| v.is_finite() && *v > 0.0) {
             return Err(Error::Weights(format!("{what}: scale_calibration {k:?} must be two positive finite factors")));
         }
     }
-    let want = LiRaNetConfig::for_runtime(cfg);
-    if (net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints) != (want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints) {
-        return Err(Error::Weights(format!(
-            "{what}: network inputs (lidar {}, map {}, radar sweeps {}, waypoints {}) do not match the config's ({}, {}, {}, {})",
-            net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints, want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints
-        )));
-    }
     let mut net = net_cfg.init(device);
-    let mut store = SafetensorsStore::from_bytes(Some(bytes));
+    // allow_partial: missing tensors come back in the result (reported below) instead of as one
+    // hard failure.
+    let mut store = SafetensorsStore::from_bytes(Some(bytes)).allow_partial(true);
     let r = net.load_from(&mut store).map_err(|e| Error::Weights(format!("{what}: {e}")))?;
     let mut problems: Vec<String> = r.errors.iter().map(|e| e.to_string()).collect();
     problems.extend(r.missing.iter().map(|(p, _)| format!("missing tensor {p}")));
@@ -100,6 +149,18 @@ pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Devi
         let n = problems.len();
         problems.truncate(5);
         return Err(Error::Weights(format!("{what}: {n} problem(s): {}", problems.join("; "))));
+    }
+    let mut diffs = Vec::new();
+    differences(&model_relevant(&trained), &model_relevant(cfg), "", &mut diffs);
+    if !diffs.is_empty() {
+        return Err(Error::Weights(format!("{what}: trained for another config: {}", diffs.join("; "))));
+    }
+    let want = LiRaNetConfig::for_runtime(cfg);
+    if (net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints) != (want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints) {
+        return Err(Error::Weights(format!(
+            "{what}: network inputs (lidar {}, map {}, radar sweeps {}, waypoints {}) do not match the config's ({}, {}, {}, {})",
+            net_cfg.lidar_channels, net_cfg.map_channels, net_cfg.radar_sweeps, net_cfg.waypoints, want.lidar_channels, want.map_channels, want.radar_sweeps, want.waypoints
+        )));
     }
     Ok((net, net_cfg))
 }
@@ -198,6 +259,40 @@ mod tests {
         save(&wide.init(&d), &ncfg, &cfg, &dir.join("shapes")).unwrap();
         let e = load(&dir.join("shapes"), &cfg, &d).unwrap_err();
         assert!(matches!(&e, Error::Weights(m) if m.contains("hape")), "{e}");
+        // A tensor renamed in the header (same length: every offset stays) is missing under its
+        // name and unexpected under the new one; a tensor added is unexpected alone.
+        let hlen = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+        let at = bytes[8..8 + hlen].windows(8).position(|w| w == b".weight\"").unwrap() + 8;
+        let start = bytes[8..at].iter().rposition(|&c| c == b'"').unwrap() + 9;
+        let name = String::from_utf8(bytes[start..at + 7].to_vec()).unwrap();
+        let mut renamed = bytes.clone();
+        renamed[at + 6] = b'X';
+        std::fs::write(dir.join("renamed"), &renamed).unwrap();
+        let e = load(&dir.join("renamed"), &cfg, &d).unwrap_err().to_string();
+        assert!(e.contains(&format!("missing tensor {name}")) && e.contains(&format!("unexpected tensor {}X", &name[..name.len() - 1])), "{e}");
+        let data_len = bytes.len() - 8 - hlen;
+        let entry = format!("\"extra.t\":{{\"dtype\":\"F32\",\"shape\":[1],\"data_offsets\":[{data_len},{}]}},", data_len + 4);
+        let mut extra = ((hlen + entry.len()) as u64).to_le_bytes().to_vec();
+        extra.push(b'{');
+        extra.extend_from_slice(entry.as_bytes());
+        extra.extend_from_slice(&bytes[9..]);
+        extra.extend_from_slice(&1f32.to_le_bytes());
+        std::fs::write(dir.join("extra"), &extra).unwrap();
+        let e = load(&dir.join("extra"), &cfg, &d).unwrap_err().to_string();
+        assert!(e.contains("1 problem(s): unexpected tensor extra.t"), "{e}");
+        // A non-finite value, and a tensor of another dtype.
+        let mut nan = bytes.clone();
+        let n = nan.len();
+        nan[n - 4..].copy_from_slice(&f32::NAN.to_le_bytes());
+        std::fs::write(dir.join("nan"), &nan).unwrap();
+        let e = load(&dir.join("nan"), &cfg, &d).unwrap_err().to_string();
+        assert!(e.contains("non-finite value: tensor") && e.contains("is NaN"), "{e}");
+        let mut f64s = bytes.clone();
+        let p = f64s[8..8 + hlen].windows(13).position(|w| w == b"\"dtype\":\"F32\"").unwrap() + 8;
+        f64s[p + 10..p + 12].copy_from_slice(b"64");
+        std::fs::write(dir.join("f64"), &f64s).unwrap();
+        let e = load(&dir.join("f64"), &cfg, &d).unwrap_err().to_string();
+        assert!(e.contains("wrong dtype: tensor") && e.contains("is F64"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -40,6 +40,53 @@ target_link_options(test_threads PRIVATE ${_san})
 target_link_libraries(test_threads PRIVATE liranet::liranet Threads::Threads m)
 add_test(NAME threads COMMAND test_threads)
 
+# Degraded operation (issue 11, point 3), the log callback (point 4), corrupt weights (point 9):
+# one ctest per case, read from each file's case table.
+add_executable(test_degraded test_degraded.c)
+set_target_properties(test_degraded PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_compile_options(test_degraded PRIVATE ${_warn} ${_san})
+target_link_options(test_degraded PRIVATE ${_san})
+target_link_libraries(test_degraded PRIVATE liranet::liranet m)
+add_executable(test_log test_log.c)
+set_target_properties(test_log PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(test_log PRIVATE ${_warn} ${_san})
+target_link_options(test_log PRIVATE ${_san})
+target_link_libraries(test_log PRIVATE liranet::liranet Threads::Threads m)
+add_executable(test_weights test_weights.c)
+set_target_properties(test_weights PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_compile_options(test_weights PRIVATE ${_warn} ${_san})
+target_link_options(test_weights PRIVATE ${_san})
+target_link_libraries(test_weights PRIVATE liranet::liranet m)
+foreach(_t degraded log)
+  file(STRINGS test_${_t}.c _cases REGEX "^    \\{\"[a-z0-9_]+\", test_")
+  foreach(_line IN LISTS _cases)
+    string(REGEX REPLACE "^    \\{\"([a-z0-9_]+)\".*" "\\1" _name "${_line}")
+    add_test(NAME "${_t}.${_name}" COMMAND test_${_t} "${_name}")
+  endforeach()
+endforeach()
+file(STRINGS test_weights.c _cases REGEX "^    \\{\"[a-z0-9_]+\", test_[a-z0-9_]+, [01]\\}")
+foreach(_line IN LISTS _cases)
+  string(REGEX REPLACE "^    \\{\"([a-z0-9_]+)\".*, ([01])\\}.*" "\\1;\\2" _nm "${_line}")
+  list(GET _nm 0 _name)
+  list(GET _nm 1 _needs)
+  if(_needs STREQUAL "0")
+    add_test(NAME "weights.${_name}" COMMAND test_weights "${_name}")
+  elseif(LIRANET_MODEL)
+    # Edits of a real weights file (their checks come before the config comparison, so any
+    # liranet model file serves).
+    add_test(NAME "weights.${_name}" COMMAND test_weights "${_name}" "${LIRANET_MODEL}")
+  endif()
+endforeach()
+
+# The installed package's layout: versioned SONAME and links, stripped library, CONFIG.md and
+# the valgrind suppressions shipped.
+find_program(LIRANET_OBJDUMP NAMES objdump)
+if(LIRANET_OBJDUMP)
+  get_filename_component(_liranet_prefix "${liranet_INCLUDE_DIR}/.." ABSOLUTE)
+  add_test(NAME package.layout COMMAND ${CMAKE_COMMAND} -DPREFIX=${_liranet_prefix} -DVERSION=${liranet_VERSION}
+    -DOBJDUMP=${LIRANET_OBJDUMP} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
+endif()
+
 # The plain overtaking scene of issue 9 through the C ABI (scenes written by
 # `liranet simulate --scripted …`; scripts/test.sh passes their folder and the shipped model).
 add_executable(test_overtake test_overtake.c)

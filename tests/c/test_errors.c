@@ -198,13 +198,86 @@ static int test_zero_points(void) {
   })
 }
 
+/* A radar frame with zero detections is a normal radar cycle ("alive, nothing seen"): accepted,
+ * with or without a points pointer. */
 static int test_zero_radar_points(void) {
   WITH_FIXTURE({
     float det[5] = {20.0f, 1.0f, 0.0f, 5.0f, 1.0f};
     liranet_radar_frame r = radar_frame(450000, 3, det, 0);
-    EXPECT(liranet_push_radar(f.ctx, &r), LIRANET_STATUS_EMPTY_INPUT, "num_points is 0");
+    if (liranet_push_radar(f.ctx, &r) != LIRANET_STATUS_OK) rc_ = 1;
+    r = radar_frame(460000, 3, NULL, 0);
+    if (!rc_ && liranet_push_radar(f.ctx, &r) != LIRANET_STATUS_OK) rc_ = 1;
+    /* NULL points with detections is still a NULL pointer. */
+    r = radar_frame(470000, 3, NULL, 2);
+    if (!rc_) EXPECT(liranet_push_radar(f.ctx, &r), LIRANET_STATUS_NULL_POINTER, "points");
     THEN_USABLE(600000);
   })
+}
+
+static liranet_map_raster small_map(const unsigned char *data, size_t bytes);
+
+/* The header's status table, checked where the issue found it inexact. */
+static int test_stride_above_max(void) {
+  WITH_FIXTURE({
+    liranet_lidar_sweep s = lidar_sweep(600000, f.ring, N_RING);
+    s.layout.stride = LIRANET_MAX_STRIDE + 4;
+    EXPECT(liranet_push_lidar(f.ctx, &s), LIRANET_STATUS_BAD_LAYOUT, "exceeds 4096 bytes");
+    THEN_USABLE(600000);
+  })
+}
+
+static int test_map_bad_dtype(void) {
+  WITH_FIXTURE({
+    unsigned char data[48] = {0};
+    liranet_map_raster m = small_map(data, sizeof data);
+    m.dtype = 9;
+    EXPECT(liranet_set_map(f.ctx, &m), LIRANET_STATUS_INVALID_MAP, "unknown map dtype 9");
+    THEN_USABLE(600000);
+  })
+}
+
+static int test_map_bad_layout(void) {
+  WITH_FIXTURE({
+    unsigned char data[48] = {0};
+    liranet_map_raster m = small_map(data, sizeof data);
+    m.layout = 5;
+    EXPECT(liranet_set_map(f.ctx, &m), LIRANET_STATUS_INVALID_MAP, "unknown map layout 5");
+    THEN_USABLE(600000);
+  })
+}
+
+static int test_map_short_data(void) {
+  WITH_FIXTURE({
+    unsigned char data[48] = {0};
+    liranet_map_raster m = small_map(data, 47);
+    EXPECT(liranet_set_map(f.ctx, &m), LIRANET_STATUS_INVALID_MAP, "data_bytes 47 is less than the 48 bytes");
+    THEN_USABLE(600000);
+  })
+}
+
+static int test_too_many_radars(void) {
+  WITH_FIXTURE({
+    float det[5] = {20.0f, 1.0f, 0.0f, 5.0f, 1.0f};
+    for (uint32_t id = 0; id < LIRANET_MAX_RADARS && !rc_; ++id) {
+      liranet_radar_frame r = radar_frame(450000, 100 + id, det, 1);
+      if (liranet_push_radar(f.ctx, &r) != LIRANET_STATUS_OK) rc_ = 1;
+    }
+    liranet_radar_frame r = radar_frame(450000, 7, det, 1);
+    if (!rc_) EXPECT(liranet_push_radar(f.ctx, &r), LIRANET_STATUS_INVALID_ARGUMENT, "limit 64");
+    /* A known radar still pushes. */
+    r = radar_frame(460000, 100, det, 1);
+    if (!rc_ && liranet_push_radar(f.ctx, &r) != LIRANET_STATUS_OK) rc_ = 1;
+    THEN_USABLE(600000);
+  })
+}
+
+static int test_forged_context(void) {
+  /* NULL is NULL_POINTER; a non-NULL handle that is no context is INVALID_CONTEXT. */
+  double m[16];
+  identity(m);
+  CHECK_STATUS(liranet_push_pose(NULL, 0, m), LIRANET_STATUS_NULL_POINTER);
+  CHECK_STATUS(liranet_push_pose((liranet_context *)0x42, 0, m), LIRANET_STATUS_INVALID_CONTEXT);
+  return 0;
 }
 
 static int test_too_many_points(void) {
@@ -546,6 +619,12 @@ static const test_case TESTS[] = {
     {"row_major_pose", test_row_major_pose},
     {"zero_points", test_zero_points},
     {"zero_radar_points", test_zero_radar_points},
+    {"stride_above_max", test_stride_above_max},
+    {"map_bad_dtype", test_map_bad_dtype},
+    {"map_bad_layout", test_map_bad_layout},
+    {"map_short_data", test_map_short_data},
+    {"too_many_radars", test_too_many_radars},
+    {"forged_context", test_forged_context},
     {"too_many_points", test_too_many_points},
     {"too_many_radar_points", test_too_many_radar_points},
     {"stride_too_small", test_stride_too_small},

@@ -20,7 +20,8 @@ enum Cmd {
     Simulate(cli::simulate::Args),
     /// Render lidar frames of a scene to PNG (bird's-eye view, ego frame).
     Render(cli::render::Args),
-    /// Train LiRaNet end to end on simulated scenes (resumes from OUT's checkpoint).
+    /// Train LiRaNet end to end on simulated scenes or a nuScenes-format dataset (resumes from
+    /// OUT's checkpoint).
     Train(cli::train::Args),
     /// Print parameter counts and FLOPs of the presets' networks.
     Info,

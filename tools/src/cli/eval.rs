@@ -33,12 +33,35 @@ pub struct Args {
     /// motion-evidence probes with the empty-road false positives.
     #[arg(long)]
     diagnostics: bool,
+    /// Evaluate on the keyframes (2 Hz, after the history warm-up) of a nuScenes-format dataset
+    /// (this dataroot) instead of simulated held-out seeds; --seeds and --seconds are then not
+    /// used.
+    #[arg(long)]
+    nuscenes: Option<PathBuf>,
+    /// With --nuscenes: the version folder.
+    #[arg(long, default_value = "v1.0-mini", requires = "nuscenes")]
+    version: String,
+    /// With --nuscenes: an official split (train, val, test, mini_train, mini_val, train_detect,
+    /// train_track); the scenes of the version named in it.
+    #[arg(long, requires = "nuscenes")]
+    split: Option<String>,
+    /// With --nuscenes: skip a scene with a bad table entry or file (with a warning) instead of
+    /// failing.
+    #[arg(long, requires = "nuscenes")]
+    skip_bad: bool,
+    /// With --nuscenes: radial velocity from the radar's (vx_comp, vy_comp), pushed as already
+    /// compensated (LIRANET_RADAR_COMPENSATED), instead of the raw (vx, vy).
+    #[arg(long, requires = "nuscenes")]
+    radar_compensated: bool,
 }
 
 pub fn run(args: Args) {
-    let Args { models, seeds, seconds, plots, out, diagnostics } = args;
+    let Args { models, seeds, seconds, plots, out, diagnostics, nuscenes, version, split, skip_bad, radar_compensated } = args;
+    use liranet_tools::data::nuscenes::replay as nr;
     use liranet_tools::eval::{diagnostics as dg, plots as pl, protocol, tables};
-    let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
+    let source = nuscenes.map(|root| nr::Source { root, version, split, skip_bad, radar_compensated });
+    let dataset = source.as_ref().map(|src| nr::open(src, &mut |w| eprintln!("{w}")).unwrap_or_else(|e| fail(e)));
+    let seeds = if dataset.is_some() { Vec::new() } else { parse_seeds(&seeds).unwrap_or_else(|e| fail(e)) };
     // (path, label, arm): the arm is the label before '@' ("radar@s1" → "radar").
     let models: Vec<(PathBuf, String, String)> = models
         .iter()
@@ -54,9 +77,28 @@ pub fn run(args: Args) {
     let cfgs: Vec<Config> = models.iter().map(|(p, _, _)| liranet::model::weights::read_configs(p).unwrap_or_else(|e| fail(e)).0).collect();
     let zero_idx = if diagnostics { cfgs.iter().position(|c| c.radar.enabled) } else { None };
     let runs_per_seed = models.len() + zero_idx.is_some() as usize;
-    let pb = bar((runs_per_seed * seeds.len()) as u64, "evaluating");
+    let scene_count = dataset.as_ref().map(|d| d.streams.len()).unwrap_or(seeds.len());
+    let pb = bar((runs_per_seed * scene_count) as u64, "evaluating");
     let mut frames: Vec<Vec<protocol::FrameRecord>> = vec![Vec::new(); models.len()];
     let mut zeroed: Vec<protocol::FrameRecord> = Vec::new();
+    // A nuScenes-format dataset: each scene replayed by every model.
+    if let (Some(src), Some(ds)) = (&source, &dataset) {
+        let ro = src.replay_options();
+        for (k, st) in &ds.streams {
+            for (mi, (path, label, _)) in models.iter().enumerate() {
+                pb.set_message(format!("{}: {label}", st.name));
+                let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics };
+                frames[mi].extend(protocol::collect_nuscenes_scene(&cfgs[mi], path, &ds.db, st, &ro, opts, *k as u64).unwrap_or_else(|e| fail(e)));
+                pb.inc(1);
+            }
+            if let Some(zi) = zero_idx {
+                pb.set_message(format!("{}: {} (radar zeroed)", st.name, models[zi].1));
+                let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false };
+                zeroed.extend(protocol::collect_nuscenes_scene(&cfgs[zi], &models[zi].0, &ds.db, st, &ro, opts, *k as u64).unwrap_or_else(|e| fail(e)));
+                pb.inc(1);
+            }
+        }
+    }
     // Each scene is simulated once and replayed by every model.
     for &seed in &seeds {
         pb.set_message(format!("simulating {seed}"));
@@ -89,10 +131,20 @@ pub fn run(args: Args) {
     let off_arm = arms.iter().find(|a| !reports[a.1[0]].radar);
     let radar = radar_arm.map(|a| evaluated[a.1[0]]);
     let off = off_arm.map(|a| evaluated[a.1[0]]);
+    let evaluated_on = match (&source, &dataset) {
+        (Some(src), Some(ds)) => format!(
+            "nuScenes-format dataset {}: {} scene(s) ({}{}), keyframes (2 Hz) after the history warm-up{}",
+            src.describe(),
+            ds.streams.len(),
+            ds.streams.iter().take(10).map(|(_, st)| st.name.as_str()).collect::<Vec<_>>().join(", "),
+            if ds.streams.len() > 10 { ", …" } else { "" },
+            if ds.skipped.is_empty() { String::new() } else { format!("; {} scene(s) skipped for bad files ({})", ds.skipped.len(), ds.skipped.iter().map(|s| s.0.as_str()).collect::<Vec<_>>().join(", ")) }
+        ),
+        _ => format!("Held-out seeds {:?}, {} s each, 10 Hz frames after the history warm-up", seeds, seconds),
+    };
     let mut md = format!(
-        "Held-out seeds {:?}, {} s each, 10 Hz frames after the history warm-up. Intervals: 95 % percentile bootstrap over scenes ({} resamples, fixed seed).\n\n### Detection\n\n{}\n### Trajectories at fixed recall (most probable mode; ADE over t = 0, 1, 2, 3 s, FDE at 3 s, metres)\n\n{}\n{}",
-        seeds,
-        seconds,
+        "{}. Intervals: 95 % percentile bootstrap over scenes ({} resamples, fixed seed).\n\n### Detection\n\n{}\n### Trajectories at fixed recall (most probable mode; ADE over t = 0, 1, 2, 3 s, FDE at 3 s, metres)\n\n{}\n{}",
+        evaluated_on,
         liranet_tools::eval::stats::BOOTSTRAP_RESAMPLES,
         tables::detection_table(&reports),
         tables::trajectory_table(&reports),

@@ -79,10 +79,29 @@ pub struct Args {
     /// Output directory (checkpoint, state, final model).
     #[arg(long)]
     out: PathBuf,
+    /// Train on the keyframes of a nuScenes-format dataset (this dataroot) instead of simulated
+    /// scenes; --seeds, --seconds and --every are then not used.
+    #[arg(long)]
+    nuscenes: Option<PathBuf>,
+    /// With --nuscenes: the version folder.
+    #[arg(long, default_value = "v1.0-mini", requires = "nuscenes")]
+    version: String,
+    /// With --nuscenes: an official split (train, val, test, mini_train, mini_val, train_detect,
+    /// train_track); the scenes of the version named in it.
+    #[arg(long, requires = "nuscenes")]
+    split: Option<String>,
+    /// With --nuscenes: skip a scene with a bad table entry or file (with a warning) instead of
+    /// failing.
+    #[arg(long, requires = "nuscenes")]
+    skip_bad: bool,
+    /// With --nuscenes: radial velocity from the radar's (vx_comp, vy_comp), pushed as already
+    /// compensated (LIRANET_RADAR_COMPENSATED), instead of the raw (vx, vy).
+    #[arg(long, requires = "nuscenes")]
+    radar_compensated: bool,
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out, nuscenes, version, split, skip_bad, radar_compensated } = args;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
     if radar_off {
@@ -111,27 +130,52 @@ pub fn run(args: Args) {
     let network = if legacy_shape { liranet_tools::train::run::NetworkShape::legacy() } else { Default::default() };
     let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share };
     std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
-    std::fs::write(out.join("recipe.json"), serde_json::to_string_pretty(&recipe).unwrap()).unwrap_or_else(|e| fail(e));
+    let source = nuscenes.map(|root| liranet_tools::data::nuscenes::replay::Source { root, version, split, skip_bad, radar_compensated });
+    let recipe_text = match &source {
+        Some(src) => {
+            // The data source beside the recipe's fields (seeds, seconds and every are not used).
+            let mut v = serde_json::to_value(&recipe).unwrap();
+            v["nuscenes"] = serde_json::to_value(src).unwrap();
+            serde_json::to_string_pretty(&v).unwrap()
+        }
+        None => serde_json::to_string_pretty(&recipe).unwrap(),
+    };
+    std::fs::write(out.join("recipe.json"), recipe_text).unwrap_or_else(|e| fail(e));
     let pb = bar(steps as u64, "training");
     let mut avg = [0f32; 5];
-    let r = liranet_tools::train::run::train(
-        &recipe,
-        &out,
-        &mut |s, p| {
-            let k = 0.05;
-            for (a, v) in avg.iter_mut().zip([p.cls, p.reg, p.traj, p.total, p.modes]) {
-                *a = if *a == 0.0 { v } else { (1.0 - k) * *a + k * v };
-            }
-            pb.set_position(s as u64);
-            pb.set_message(if recipe.modes > 1 {
-                format!("cls {:.3} reg {:.3} traj {:.2} modes {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[4], avg[3])
-            } else {
-                format!("cls {:.3} reg {:.3} traj {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[3])
-            });
-        },
-        &mut |m| pb.println(m),
-    );
+    let mut step_times: Vec<f64> = Vec::new();
+    let last_step = std::cell::Cell::new(std::time::Instant::now());
+    let mut progress = |s: usize, p: &liranet_tools::train::trainer::LossParts| {
+        step_times.push(last_step.get().elapsed().as_secs_f64());
+        last_step.set(std::time::Instant::now());
+        let k = 0.05;
+        for (a, v) in avg.iter_mut().zip([p.cls, p.reg, p.traj, p.total, p.modes]) {
+            *a = if *a == 0.0 { v } else { (1.0 - k) * *a + k * v };
+        }
+        pb.set_position(s as u64);
+        pb.set_message(if recipe.modes > 1 {
+            format!("cls {:.3} reg {:.3} traj {:.2} modes {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[4], avg[3])
+        } else {
+            format!("cls {:.3} reg {:.3} traj {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[3])
+        });
+    };
+    let r = match &source {
+        Some(src) => {
+            let mut message = |m: &str| {
+                // Skipped-scene warnings must show without a terminal too (a hidden bar prints nothing).
+                if pb.is_hidden() { eprintln!("{m}") } else { pb.println(m) }
+                last_step.set(std::time::Instant::now());
+            };
+            liranet_tools::train::run::train_nuscenes(&recipe, src, &out, &mut progress, &mut message)
+        }
+        None => liranet_tools::train::run::train(&recipe, &out, &mut progress, &mut |m| pb.println(m)),
+    };
     pb.finish();
+    if source.is_some() && !step_times.is_empty() {
+        // The first step includes the last phase's tail (anchors, optimiser set-up): the median.
+        step_times.sort_by(f64::total_cmp);
+        eprintln!("training step time: median {:.3} s over {} steps (batch {batch})", step_times[step_times.len() / 2], step_times.len());
+    }
     match r {
         Ok(p) => println!("wrote {}", p.display()),
         Err(e) => fail(e),

@@ -60,6 +60,26 @@ pub fn replay_with(
     radar: RadarInput,
     on_frame: &mut dyn FnMut(&Pipeline, usize, &FrameLabels, RunOutput) -> Result<(), String>,
 ) -> Result<(), String> {
+    replay_selected(cfg, model, scene, decode, radar, &ten_hz_after_warmup, on_frame)
+}
+
+/// The frames the protocol evaluates on a native scene: every second lidar sweep (10 Hz) once
+/// the history window has passed since the first one (`warm`).
+pub fn ten_hz_after_warmup(i: usize, _: &FrameLabels, warm: bool) -> bool {
+    warm && i % 2 == 0
+}
+
+/// As [`replay_with`], evaluating the lidar frames `select(index, labels, warm)` picks (`warm`:
+/// the history window has passed since the first lidar frame).
+pub fn replay_selected(
+    cfg: &Config,
+    model: &std::path::Path,
+    scene: &Scene,
+    decode: Option<DecodeConfig>,
+    radar: RadarInput,
+    select: &dyn Fn(usize, &FrameLabels, bool) -> bool,
+    on_frame: &mut dyn FnMut(&Pipeline, usize, &FrameLabels, RunOutput) -> Result<(), String>,
+) -> Result<(), String> {
     let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
     p.load_model(model).map_err(|e| e.to_string())?;
     if let Some(d) = decode {
@@ -76,7 +96,7 @@ pub fn replay_with(
         e.push(&p).map_err(|e| e.to_string())?;
         if let Event::Lidar { .. } = e {
             let l = &scene.labels[i];
-            if i % 2 == 0 && l.t_us - first >= warmup {
+            if select(i, l, l.t_us - first >= warmup) {
                 let out = p.run(l.t_us).map_err(|e| e.to_string())?;
                 on_frame(&p, i, l, out)?;
             }
@@ -177,36 +197,90 @@ pub fn gt_roi_predictions(p: &Pipeline, net: &(LiRaNet, LiRaNetConfig), device: 
     Ok(dets.iter().map(|d| d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect()).unwrap_or_default()).collect())
 }
 
+/// The dense network for [`gt_roi_predictions`] when `opts` asks for ground-truth ROIs.
+type GtRoiNet = Option<((LiRaNet, LiRaNetConfig), burn::prelude::Device)>;
+
+fn gt_roi_net(cfg: &Config, model: &std::path::Path, opts: CollectOptions) -> Result<GtRoiNet, String> {
+    if !opts.gt_rois {
+        return Ok(None);
+    }
+    let device = liranet::model::device::device_for(cfg.device).map_err(|e| e.to_string())?;
+    let net = liranet::model::weights::load(model, cfg, &device).map_err(|e| e.to_string())?;
+    Ok(Some((net, device)))
+}
+
+/// The record of frame `i` of `labels` (one scene's evaluated label frames in time order) from
+/// the run output `out` of pipeline `p` at its time: the ground truth of [`ground_truth_at`]
+/// (with ground-truth-ROI predictions when `net` is given) and the decoded detections. Shared
+/// by the native replay ([`collect_scene`]) and the nuScenes one ([`collect_nuscenes_scene`]).
+fn frame_record(cfg: &Config, p: &Pipeline, net: &GtRoiNet, seed: u64, labels: &[FrameLabels], i: usize, out: RunOutput) -> Result<FrameRecord, String> {
+    let l = &labels[i];
+    let mut gts = ground_truth_at(cfg, labels, i);
+    if let Some((net, device)) = net {
+        let preds = gt_roi_predictions(p, net, device, l.t_us, &gts)?;
+        for (g, pred) in gts.iter_mut().zip(preds) {
+            g.roi_prediction = Some(pred);
+        }
+    }
+    let dets = out
+        .detections
+        .iter()
+        .map(|d| DetRecord {
+            bbox: d.bbox,
+            score: d.score,
+            modes: d.modes.iter().map(|m| (m.probability, m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect())).collect(),
+            actor_scales: d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.sigma_u, w.sigma_v]).collect()).unwrap_or_default(),
+        })
+        .collect();
+    Ok(FrameRecord { seed, t_us: l.t_us, ego: FrameLabels { t_us: l.t_us, ego_pose: l.ego_pose, objects: Vec::new() }, gts, dets })
+}
+
 /// Replays `model` (with the runtime config it was trained for) over one simulated scene.
 pub fn collect_scene(cfg: &Config, model: &std::path::Path, scene: &Scene, opts: CollectOptions) -> Result<Vec<FrameRecord>, String> {
+    collect_scene_selected(cfg, model, scene, opts, &ten_hz_after_warmup)
+}
+
+/// As [`collect_scene`], evaluating the lidar frames `select` picks (see [`replay_selected`]).
+pub fn collect_scene_selected(cfg: &Config, model: &std::path::Path, scene: &Scene, opts: CollectOptions, select: &dyn Fn(usize, &FrameLabels, bool) -> bool) -> Result<Vec<FrameRecord>, String> {
     let mut frames = Vec::new();
     let decode = DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() };
-    let net = if opts.gt_rois {
-        let device = liranet::model::device::device_for(cfg.device).map_err(|e| e.to_string())?;
-        let net = liranet::model::weights::load(model, cfg, &device).map_err(|e| e.to_string())?;
-        Some((net, device))
-    } else {
-        None
-    };
-    replay_with(cfg, model, scene, Some(decode), opts.radar, &mut |p, i, l, out| {
-        let mut gts = ground_truth_at(cfg, &scene.labels, i);
-        if let Some((net, device)) = &net {
-            let preds = gt_roi_predictions(p, net, device, l.t_us, &gts)?;
-            for (g, pred) in gts.iter_mut().zip(preds) {
-                g.roi_prediction = Some(pred);
-            }
+    let net = gt_roi_net(cfg, model, opts)?;
+    replay_selected(cfg, model, scene, Some(decode), opts.radar, select, &mut |p, i, _, out| {
+        frames.push(frame_record(cfg, p, &net, scene.seed, &scene.labels, i, out)?);
+        Ok(())
+    })?;
+    Ok(frames)
+}
+
+/// Replays `model` over one scene of a nuScenes-format dataset through the runtime's push path
+/// ([`crate::data::nuscenes::replay::replay`]) and records its warm keyframes
+/// ([`crate::data::nuscenes::replay::warm_keyframes`]) exactly as [`collect_scene`] records a
+/// native frame: the run at the keyframe's LIDAR_TOP time right after that frame's push, the
+/// ground truth from the keyframes' labels (vehicles of the paper's class with ≥ 1 lidar point
+/// inside the grid; their history is the keyframes within [`HISTORY_WINDOW_S`], i.e. 2 Hz),
+/// `scene_id` as the record's scene.
+pub fn collect_nuscenes_scene(
+    cfg: &Config,
+    model: &std::path::Path,
+    db: &crate::data::nuscenes::NuScenes,
+    st: &crate::data::nuscenes::SceneStream,
+    replay: &crate::data::nuscenes::ReplayOptions,
+    opts: CollectOptions,
+    scene_id: u64,
+) -> Result<Vec<FrameRecord>, String> {
+    use crate::data::nuscenes::replay as nr;
+    let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
+    p.load_model(model).map_err(|e| e.to_string())?;
+    p.set_decode_config(DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() });
+    let net = gt_roi_net(cfg, model, opts)?;
+    let labels = st.frame_labels();
+    let warm = nr::warm_keyframes(cfg, st);
+    let mut frames = Vec::new();
+    nr::replay(&p, db, st, replay, opts.radar == RadarInput::AsRecorded, &mut |k| {
+        if warm.contains(&k) {
+            let out = p.run(labels[k].t_us).map_err(|e| format!("scene {} keyframe {}: {e}", st.name, st.keyframes[k].sample_token))?;
+            frames.push(frame_record(cfg, &p, &net, scene_id, &labels, k, out)?);
         }
-        let dets = out
-            .detections
-            .iter()
-            .map(|d| DetRecord {
-                bbox: d.bbox,
-                score: d.score,
-                modes: d.modes.iter().map(|m| (m.probability, m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect())).collect(),
-                actor_scales: d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.sigma_u, w.sigma_v]).collect()).unwrap_or_default(),
-            })
-            .collect();
-        frames.push(FrameRecord { seed: scene.seed, t_us: l.t_us, ego: FrameLabels { t_us: l.t_us, ego_pose: l.ego_pose, objects: Vec::new() }, gts, dets });
         Ok(())
     })?;
     Ok(frames)

@@ -155,7 +155,33 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// Runs (or resumes) a recipe into `out`; `progress(step, losses)` after each step and
 /// `message` for phases. Writes `out/model.safetensors` at the end.
 pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
+    train_from(recipe, None, out, progress, message)
+}
+
+/// As [`train`], on the keyframes of a nuScenes-format dataset instead of simulated scenes (the
+/// recipe's `seeds`, `seconds` and `every` are not used): each selected scene is replayed
+/// through a runtime pipeline ([`crate::data::nuscenes::replay::samples`]) and every warm
+/// keyframe becomes a training sample. The source is kept in `out/nuscenes.json`; resuming
+/// with another source is refused.
+pub fn train_nuscenes(recipe: &Recipe, source: &crate::data::nuscenes::replay::Source, out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
+    train_from(recipe, Some(source), out, progress, message)
+}
+
+fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::Source>, out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    if let Some(src) = source {
+        let path = out.join("nuscenes.json");
+        let want = serde_json::to_value(src).map_err(|e| e.to_string())?;
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            let had: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+            if had != want && out.join("state.json").exists() {
+                return Err(format!("{} holds a run on another dataset ({}); use a new --out", out.display(), path.display()));
+            }
+        }
+        write_atomic(&path, serde_json::to_string_pretty(&want).unwrap().as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
+    } else if out.join("nuscenes.json").exists() && out.join("state.json").exists() {
+        return Err(format!("{} holds a run on a nuScenes-format dataset; use a new --out", out.display()));
+    }
     let ckpt = out.join("checkpoint.safetensors");
     let state_path = out.join("state.json");
     let cfg = &recipe.config;
@@ -181,12 +207,24 @@ pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossP
     if recipe.mirror_share > 0.0 && (cfg.lidar.y_min + cfg.lidar.y_max).abs() > 1e-9 {
         return Err(format!("mirroring needs a grid symmetric about y = 0 (y from {} to {})", cfg.lidar.y_min, cfg.lidar.y_max));
     }
-    message(&format!("simulating {} training scenes", recipe.seeds.len()));
     let mut data: Vec<CompactSample> = Vec::new();
-    for &seed in &recipe.seeds {
-        let scene = Scene::simulate(&SceneConfig::new(seed, recipe.seconds));
-        for s in samples(&scene, cfg, cfg.history_window_s(), recipe.every).map_err(|e| e.to_string())? {
-            data.push(CompactSample::new(&s));
+    if let Some(src) = source {
+        use crate::data::nuscenes::replay;
+        message(&format!("reading {}", src.describe()));
+        let sc = replay::open(src, &mut |w| message(w))?;
+        message(&format!("replaying {} scene(s) of {}", sc.streams.len(), src.describe()));
+        for (k, st) in &sc.streams {
+            for s in replay::samples(cfg, &sc.db, st, &src.replay_options(), *k as u64)? {
+                data.push(CompactSample::new(&s));
+            }
+        }
+    } else {
+        message(&format!("simulating {} training scenes", recipe.seeds.len()));
+        for &seed in &recipe.seeds {
+            let scene = Scene::simulate(&SceneConfig::new(seed, recipe.seconds));
+            for s in samples(&scene, cfg, cfg.history_window_s(), recipe.every).map_err(|e| e.to_string())? {
+                data.push(CompactSample::new(&s));
+            }
         }
     }
     let grid = det_grid(cfg);

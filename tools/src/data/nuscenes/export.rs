@@ -124,7 +124,8 @@ impl Exporter {
     /// 0.5 s grid; every lidar and radar frame a sample_data with its own ego pose.
     pub fn add_scene(&mut self, sc: &Scene) -> Result<SceneSummary> {
         let si = self.scene.len();
-        let name = format!("scene-{:04}", si + 1);
+        // v1.0-mini's names first (mini_train, then mini_val), so that the splits select them.
+        let name = super::splits::export_scene_name(si);
         let logname = format!("liranet-sim-seed{}-{}", sc.seed, si);
         let poses: Vec<(i64, [f64; 3], f64)> = sc.events.iter().filter_map(|e| if let Event::Pose { t, pose } = e { let (p, y) = pose_parts(pose); Some((*t, p, y)) } else { None }).collect();
         if poses.is_empty() {

@@ -14,6 +14,8 @@ pub mod export;
 pub mod geom;
 pub mod map;
 pub mod pcd;
+pub mod replay;
+pub mod splits;
 pub mod stats;
 pub mod tables;
 
@@ -218,8 +220,10 @@ impl Keyframe {
     }
 
     /// The vehicle boxes as the simulator's labels (global frame as "world"; `t_us` the
-    /// LIDAR_TOP keyframe's timestamp; speed the norm of the devkit-style velocity; moving when
-    /// that exceeds `MOVING_SPEED`; `radar_points` is `num_radar_pts`).
+    /// LIDAR_TOP keyframe's timestamp; speed the norm of the devkit-style velocity; moving as
+    /// the annotation's motion attribute says — `vehicle.moving` against `vehicle.stopped` /
+    /// `vehicle.parked`, nuScenes' own label of it — and, for a box without one, when the speed
+    /// exceeds `MOVING_SPEED`; `radar_points` is `num_radar_pts`).
     pub fn to_frame_labels(&self) -> FrameLabels {
         let objects = self
             .vehicles()
@@ -237,7 +241,7 @@ impl Keyframe {
                     speed,
                     accel: b.accel,
                     yaw_rate: b.yaw_rate,
-                    moving: speed > MOVING_SPEED,
+                    moving: motion_attribute(&b.attributes).unwrap_or(speed > MOVING_SPEED),
                     future: b.future_global.clone(),
                     lidar_points: b.num_lidar_pts.max(0) as u32,
                     radar_points: b.num_radar_pts.max(0) as u32,
@@ -246,6 +250,16 @@ impl Keyframe {
             .collect();
         FrameLabels { t_us: self.lidar_t_us, ego_pose: self.ego_to_global.to_col_major(), objects }
     }
+}
+
+/// A vehicle's motion attribute: `Some(true)` for `vehicle.moving`, `Some(false)` for
+/// `vehicle.stopped` or `vehicle.parked`, `None` without any of them.
+pub fn motion_attribute(attributes: &[String]) -> Option<bool> {
+    attributes.iter().find_map(|a| match a.as_str() {
+        "vehicle.moving" => Some(true),
+        "vehicle.stopped" | "vehicle.parked" => Some(false),
+        _ => None,
+    })
 }
 
 /// How [`SceneStream::events`] reads radar frames.
