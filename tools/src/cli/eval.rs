@@ -38,25 +38,14 @@ pub struct Args {
     /// used.
     #[arg(long)]
     nuscenes: Option<PathBuf>,
-    /// With --nuscenes: the version folder.
-    #[arg(long, default_value = "v1.0-mini", requires = "nuscenes")]
-    version: String,
-    /// With --nuscenes: an official split (train, val, test, mini_train, mini_val, train_detect,
-    /// train_track); the scenes of the version named in it.
-    #[arg(long, requires = "nuscenes")]
-    split: Option<String>,
-    /// With --nuscenes: skip a scene with a bad table entry or file (with a warning) instead of
-    /// failing.
-    #[arg(long, requires = "nuscenes")]
-    skip_bad: bool,
-    /// With --nuscenes: radial velocity from the radar's (vx_comp, vy_comp), pushed as already
-    /// compensated (LIRANET_RADAR_COMPENSATED), instead of the raw (vx, vy).
-    #[arg(long, requires = "nuscenes")]
-    radar_compensated: bool,
+    /// The other nuScenes options.
+    #[command(flatten)]
+    ns: super::NuscenesOptions,
 }
 
 pub fn run(args: Args) {
-    let Args { models, seeds, seconds, plots, out, diagnostics, nuscenes, version, split, skip_bad, radar_compensated } = args;
+    let Args { models, seeds, seconds, plots, out, diagnostics, nuscenes, ns } = args;
+    let super::NuscenesOptions { version, split, skip_bad, radar_compensated } = ns;
     use liranet_tools::data::nuscenes::replay as nr;
     use liranet_tools::eval::{diagnostics as dg, plots as pl, protocol, tables};
     let source = nuscenes.map(|root| nr::Source { root, version, split, skip_bad, radar_compensated });

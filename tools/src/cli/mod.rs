@@ -17,6 +17,26 @@ pub mod sanity;
 pub mod simulate;
 pub mod train;
 
+/// The nuScenes options `train` and `eval` share (each has its own `--nuscenes DIR`).
+#[derive(clap::Args)]
+pub struct NuscenesOptions {
+    /// With --nuscenes: the version folder.
+    #[arg(long, default_value = "v1.0-mini", requires = "nuscenes")]
+    pub version: String,
+    /// With --nuscenes: an official split (train, val, test, mini_train, mini_val, train_detect,
+    /// train_track); the scenes of the version named in it.
+    #[arg(long, requires = "nuscenes")]
+    pub split: Option<String>,
+    /// With --nuscenes: skip a scene with a bad table entry or file (with a warning) instead of
+    /// failing.
+    #[arg(long, requires = "nuscenes")]
+    pub skip_bad: bool,
+    /// With --nuscenes: radial velocity from the radar's (vx_comp, vy_comp), pushed as already
+    /// compensated (LIRANET_RADAR_COMPENSATED), instead of the raw (vx, vy).
+    #[arg(long, requires = "nuscenes")]
+    pub radar_compensated: bool,
+}
+
 pub fn fail(msg: impl std::fmt::Display) -> ! {
     eprintln!("error: {msg}");
     std::process::exit(2);

@@ -83,25 +83,14 @@ pub struct Args {
     /// scenes; --seeds, --seconds and --every are then not used.
     #[arg(long)]
     nuscenes: Option<PathBuf>,
-    /// With --nuscenes: the version folder.
-    #[arg(long, default_value = "v1.0-mini", requires = "nuscenes")]
-    version: String,
-    /// With --nuscenes: an official split (train, val, test, mini_train, mini_val, train_detect,
-    /// train_track); the scenes of the version named in it.
-    #[arg(long, requires = "nuscenes")]
-    split: Option<String>,
-    /// With --nuscenes: skip a scene with a bad table entry or file (with a warning) instead of
-    /// failing.
-    #[arg(long, requires = "nuscenes")]
-    skip_bad: bool,
-    /// With --nuscenes: radial velocity from the radar's (vx_comp, vy_comp), pushed as already
-    /// compensated (LIRANET_RADAR_COMPENSATED), instead of the raw (vx, vy).
-    #[arg(long, requires = "nuscenes")]
-    radar_compensated: bool,
+    /// The other nuScenes options.
+    #[command(flatten)]
+    ns: super::NuscenesOptions,
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out, nuscenes, version, split, skip_bad, radar_compensated } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out, nuscenes, ns } = args;
+    let super::NuscenesOptions { version, split, skip_bad, radar_compensated } = ns;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
     if radar_off {
