@@ -54,7 +54,7 @@ NUSC=$BUILD/nuscenes-e2e
 rm -rf "$NUSC"
 ./target/release/liranet simulate --format nuscenes --seed 5 --seconds 4 --scenes 2 --version v1.0-mini --out "$NUSC/data" >/dev/null
 ./target/release/liranet train --nuscenes "$NUSC/data" --version v1.0-mini --split mini_train --steps 3 --batch 1 --out "$NUSC/model" >/dev/null 2>&1
-./target/release/liranet eval --nuscenes "$NUSC/data" --version v1.0-mini --split mini_train --model "$NUSC/model/model.safetensors=nusc" --out "$NUSC/report.md" >/dev/null
+./target/release/liranet eval --nuscenes "$NUSC/data" --version v1.0-mini --split mini_train --model "$NUSC/model/model.safetensors=nusc" --radar-devkit-filters --out "$NUSC/report.md" >/dev/null
 grep -q "nuScenes-format dataset" "$NUSC/report.md" && grep -q "AP@0.5" "$NUSC/report.md"
 SAMPLE=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[2]["token"])' "$NUSC/data/v1.0-mini/sample.json")
 ./target/release/liranet render --nuscenes "$NUSC/data" --version v1.0-mini --sample "$SAMPLE" --out "$NUSC/keyframe.png" >/dev/null

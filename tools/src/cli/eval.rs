@@ -45,10 +45,10 @@ pub struct Args {
 
 pub fn run(args: Args) {
     let Args { models, seeds, seconds, plots, out, diagnostics, nuscenes, ns } = args;
-    let super::NuscenesOptions { version, split, skip_bad, radar_compensated } = ns;
+    let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     use liranet_tools::data::nuscenes::replay as nr;
     use liranet_tools::eval::{diagnostics as dg, plots as pl, protocol, tables};
-    let source = nuscenes.map(|root| nr::Source { root, version, split, skip_bad, radar_compensated });
+    let source = nuscenes.map(|root| nr::Source { root, version, split, skip_bad, radar_compensated, radar_devkit_filters });
     let dataset = source.as_ref().map(|src| nr::open(src, &mut |w| eprintln!("{w}")).unwrap_or_else(|e| fail(e)));
     let seeds = if dataset.is_some() { Vec::new() } else { parse_seeds(&seeds).unwrap_or_else(|e| fail(e)) };
     // (path, label, arm): the arm is the label before '@' ("radar@s1" → "radar").

@@ -35,6 +35,10 @@ pub struct NuscenesOptions {
     /// compensated (LIRANET_RADAR_COMPENSATED), instead of the raw (vx, vy).
     #[arg(long, requires = "nuscenes")]
     pub radar_compensated: bool,
+    /// With --nuscenes: keep only the radar points the devkit's default filters keep
+    /// (invalid_state 0, dyn_prop 0–6, ambig_state 3); default: every point.
+    #[arg(long, requires = "nuscenes")]
+    pub radar_devkit_filters: bool,
 }
 
 pub fn fail(msg: impl std::fmt::Display) -> ! {

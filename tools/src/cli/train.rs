@@ -90,7 +90,7 @@ pub struct Args {
 
 pub fn run(args: Args) {
     let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out, nuscenes, ns } = args;
-    let super::NuscenesOptions { version, split, skip_bad, radar_compensated } = ns;
+    let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
     if radar_off {
@@ -119,7 +119,7 @@ pub fn run(args: Args) {
     let network = if legacy_shape { liranet_tools::train::run::NetworkShape::legacy() } else { Default::default() };
     let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share };
     std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
-    let source = nuscenes.map(|root| liranet_tools::data::nuscenes::replay::Source { root, version, split, skip_bad, radar_compensated });
+    let source = nuscenes.map(|root| liranet_tools::data::nuscenes::replay::Source { root, version, split, skip_bad, radar_compensated, radar_devkit_filters });
     let recipe_text = match &source {
         Some(src) => {
             // The data source beside the recipe's fields (seeds, seconds and every are not used).

@@ -36,17 +36,22 @@ pub struct Source {
     /// compensated" flag (`LIRANET_RADAR_COMPENSATED`), instead of the raw `(vx, vy)` that the
     /// runtime compensates itself.
     pub radar_compensated: bool,
+    /// Keep only the radar points the devkit's default filters keep (`invalid_state` 0,
+    /// `dyn_prop` 0–6, `ambig_state` 3) instead of every point.
+    pub radar_devkit_filters: bool,
 }
 
 impl Source {
     /// Every scene of `version` under `root`, raw radial velocity, failing on bad files.
     pub fn new(root: impl Into<PathBuf>, version: &str) -> Source {
-        Source { root: root.into(), version: version.to_string(), split: None, skip_bad: false, radar_compensated: false }
+        Source { root: root.into(), version: version.to_string(), split: None, skip_bad: false, radar_compensated: false, radar_devkit_filters: false }
     }
 
-    /// How the radar frames are read: every point (no devkit filter), the chosen velocity.
+    /// How the radar frames are read: every point, or the devkit's default filters; the chosen
+    /// velocity.
     pub fn replay_options(&self) -> ReplayOptions {
-        ReplayOptions { radar_filter: RadarFilter::none(), compensated: self.radar_compensated }
+        let radar_filter = if self.radar_devkit_filters { RadarFilter::devkit_default() } else { RadarFilter::none() };
+        ReplayOptions { radar_filter, compensated: self.radar_compensated }
     }
 
     /// `DIR version V[, split S]`.
