@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use liranet_tools::eval::calibration::{TARGET_SHARE, fit, scale_ratios};
+use liranet_tools::eval::calibration::{TARGET_SHARE, factor, scale_ratios, within_share};
 use liranet_tools::eval::metrics::threshold_for_recall;
-use liranet_tools::eval::protocol::{collect, match_all};
+use liranet_tools::eval::protocol::{collect, match_all, multi_modal};
 
 use super::{bar, fail, parse_seeds};
 
@@ -45,25 +45,19 @@ pub fn run(args: Args) {
     let threshold = threshold_for_recall(&scored, ngt, recall);
     let chosen: Vec<_> = tps.iter().filter(|t| threshold.is_none_or(|th| t.score >= th)).collect();
     let (ru, rv) = scale_ratios(&frames, &chosen);
-    let share = |r: &[f64]| if r.is_empty() { f64::NAN } else { r.iter().filter(|&&v| v <= 1.0).count() as f64 / r.len() as f64 };
     // The same errors along the reference axes, as `liranet eval` reports them.
-    let (mut inx, mut iny, mut nxy) = (0usize, 0usize, 0usize);
-    for tp in &chosen {
-        let (d, gt) = (&frames[tp.frame].dets[tp.det], &frames[tp.frame].gts[tp.gt]);
-        let Some((_, wp)) = d.modes.first() else { continue };
-        for (w, t) in wp.iter().zip(&gt.future) {
-            if let Some(t) = t {
-                nxy += 1;
-                inx += usize::from((w[0] - t[0]).abs() <= w[2]);
-                iny += usize::from((w[1] - t[1]).abs() <= w[3]);
-            }
-        }
-    }
-    println!("before: within one scale along reference x / y {:.1} % / {:.1} % ({nxy} waypoints)", 100.0 * inx as f64 / nxy.max(1) as f64, 100.0 * iny as f64 / nxy.max(1) as f64);
-    let Some(k) = fit(&frames, &chosen) else { fail(format!("too few true positives with futures to calibrate ({} waypoints)", ru.len())) };
+    let before = multi_modal(&frames, &cfg, &tps, threshold, &[1]);
+    println!(
+        "before: within one scale along reference x / y {:.1} % / {:.1} % ({} waypoints)",
+        100.0 * before.calibration[0],
+        100.0 * before.calibration[1],
+        before.calibration_samples
+    );
+    let (Some(ku), Some(kv)) = (factor(&ru), factor(&rv)) else { fail(format!("too few true positives with futures to calibrate ({} waypoints)", ru.len())) };
     let device = liranet::model::device::device_for(cfg.device).unwrap_or_else(|e| fail(e));
     let (net, mut net_cfg) = liranet::model::weights::load(&model, &cfg, &device).unwrap_or_else(|e| fail(e));
     let old = net_cfg.scale_calibration.unwrap_or([1.0, 1.0]);
+    let k = [ku, kv];
     net_cfg.scale_calibration = Some([old[0] * k[0], old[1] * k[1]]);
     liranet::model::weights::save(&net, &net_cfg, &cfg, &out).unwrap_or_else(|e| fail(e));
     println!(
@@ -71,8 +65,8 @@ pub fn run(args: Args) {
         chosen.len(),
         threshold.map_or("recall not reached: all".to_string(), |t| format!("score ≥ {t:.3}, recall {:.0} %", 100.0 * recall)),
         ru.len(),
-        100.0 * share(&ru),
-        100.0 * share(&rv),
+        100.0 * within_share(&ru),
+        100.0 * within_share(&rv),
         k[0],
         k[1],
         100.0 * TARGET_SHARE,

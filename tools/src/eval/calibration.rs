@@ -36,6 +36,11 @@ pub fn scale_ratios(frames: &[FrameRecord], tps: &[&TruePositive]) -> (Vec<f64>,
     (ru, rv)
 }
 
+/// The share of `ratios` at most 1 (errors within one scale); NaN for none.
+pub fn within_share(ratios: &[f64]) -> f64 {
+    if ratios.is_empty() { f64::NAN } else { ratios.iter().filter(|&&v| v <= 1.0).count() as f64 / ratios.len() as f64 }
+}
+
 /// The factor `k` that puts `TARGET_SHARE` of `ratios` within `k` (its empirical 63.2 %
 /// quantile, linearly interpolated); `None` for fewer than 10 samples or a zero quantile.
 pub fn factor(ratios: &[f64]) -> Option<f64> {

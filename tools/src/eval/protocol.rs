@@ -432,7 +432,7 @@ pub fn multi_modal(frames: &[FrameRecord], cfg: &Config, tps: &[TruePositive], t
     let n = ex.len();
     let share = |v: &[(f64, f64)]| if n > 0 { within_one_scale(v) as f64 / n as f64 } else { f64::NAN };
     let (ru, rv) = super::calibration::scale_ratios(frames, &chosen);
-    let within = |r: &[f64]| if r.is_empty() { f64::NAN } else { r.iter().filter(|&&v| v <= 1.0).count() as f64 / r.len() as f64 };
+    let within = super::calibration::within_share;
     MultiModal { modes, min_ade, calibration: [share(&ex), share(&ey)], calibration_samples: n, calibration_actor: [within(&ru), within(&rv)] }
 }
 
