@@ -249,6 +249,10 @@ typedef enum liranet_status {
   LIRANET_STATUS_INTERNAL = 20,
   // The config's device (`"gpu"`) cannot be brought up: no wgpu adapter or a driver failure.
   LIRANET_STATUS_DEVICE_UNAVAILABLE = 21,
+  // A recording cannot be started (already recording, the file cannot be created) or failed
+  // while writing (disk full: the message says after how many records); pushes and runs are
+  // not affected by a recording's failure.
+  LIRANET_STATUS_RECORDING = 22,
 } liranet_status;
 
 // Opaque context handle. Create with `liranet_context_create`, release with
@@ -593,6 +597,33 @@ enum liranet_status liranet_push_pose(struct liranet_context *ctx, int64_t times
 
 // Sets (replaces) the HD-map raster. On failure the previous map stays in place.
 enum liranet_status liranet_set_map(struct liranet_context *ctx, const struct liranet_map_raster *map);
+
+// Starts recording everything the context is given to the file at `path` (created, or
+// truncated if it exists): a header (library version, the context's config, the weights file's
+// path and SHA-256), the state the context already holds, then every successful push (pose,
+// lidar, radar, map) and every `liranet_compute_inputs` / `liranet_run` call with its reference
+// time and each run's result, until `liranet_context_stop_recording` or
+// `liranet_context_destroy`. `liranet replay --recording FILE` re-runs it bit for bit on the
+// same weights and device. Format: docs/RECORDING.md.
+//
+// - `path`: NUL-terminated UTF-8; copied, the caller keeps ownership.
+// - Threading: any thread. It waits for pushes and runs in flight to reach a consistent point;
+//   afterwards a push blocks its thread only while its data is copied (a writer thread does the
+//   file I/O). Records beyond 512 MiB waiting to be written are dropped (a gap record says so)
+//   rather than blocking a sensor thread.
+// - A failure while writing (disk full) stops the recording but never a push or a run; it is
+//   logged and reported by `liranet_context_stop_recording`.
+// - Errors: `LIRANET_STATUS_RECORDING` when the context is already recording or the file cannot
+//   be created (the message names the path and the reason); `LIRANET_STATUS_NULL_POINTER`,
+//   `LIRANET_STATUS_INVALID_ARGUMENT` (path not UTF-8 or empty).
+enum liranet_status liranet_context_start_recording(struct liranet_context *ctx, const char *path);
+
+// Stops the context's recording: waits for pushes in flight, writes every queued record and
+// the end record, and syncs the file; then returns. OK (a no-op) when the context is not
+// recording. `LIRANET_STATUS_RECORDING` when writing failed (the file holds every record before
+// the failure; the message says how many). Any thread. `liranet_context_destroy` stops a
+// recording the same way.
+enum liranet_status liranet_context_stop_recording(struct liranet_context *ctx);
 
 // Runs buffers → features → network → decode for `t_ref_us` and returns the result in
 // `*out_result` (NULL on failure). A context created without weights answers

@@ -70,6 +70,9 @@ pub enum Error {
     /// The configured compute device cannot be brought up (no wgpu adapter, driver failure).
     #[error("device unavailable: {0}")]
     DeviceUnavailable(String),
+    /// A recording could not be started, written or finished, or a recording file is not one.
+    #[error("recording: {0}")]
+    Recording(String),
     /// An internal failure (a caught panic, a poisoned lock).
     #[error("internal error: {0}")]
     Internal(String),

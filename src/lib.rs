@@ -26,6 +26,7 @@ pub mod log;
 pub mod model;
 pub mod motion;
 pub mod pipeline;
+pub mod recording;
 pub mod sensors;
 
 pub use config::Config;

@@ -156,6 +156,11 @@ pub fn emit(level: Level, kind: Kind, msg: impl FnOnce() -> String) {
     IN_SINK.with(|f| f.set(false));
 }
 
+/// `emit` at `Error`.
+pub fn error(kind: Kind, msg: impl FnOnce() -> String) {
+    emit(Level::Error, kind, msg)
+}
+
 /// `emit` at `Warn`.
 pub fn warn(kind: Kind, msg: impl FnOnce() -> String) {
     emit(Level::Warn, kind, msg)

@@ -22,6 +22,7 @@ use crate::sensors::{LidarSweep, MapDtype, MapLayout, MapRaster, PointLayout, Ra
 use crate::decode::{DecodeConfig, Detection, decode_boxes, decode_trajectories};
 use crate::model::network::{LiRaNet, LiRaNetConfig};
 use crate::model::roi::{GridExtent, Roi};
+use crate::recording::{Header, Recorder, Record, Sink, encode_result};
 use burn::prelude::Device;
 
 // The features stage's product, re-exported here where the pipeline hands it out.
@@ -36,6 +37,10 @@ pub struct Model {
     pub net_cfg: LiRaNetConfig,
     /// Where it runs.
     pub device: Device,
+    /// The weights file it came from.
+    pub weights_path: std::path::PathBuf,
+    /// SHA-256 of that file's bytes, lowercase hex (the weights' identity in a recording).
+    pub weights_sha256: String,
 }
 
 /// Per-stage wall times of one run, milliseconds.
@@ -105,6 +110,27 @@ pub struct Pipeline {
     /// The newest reference time inputs were built for (`i64::MIN` before the first): a sensor
     /// frame at or before it arrived too late for that run.
     newest_ref_us: AtomicI64,
+    /// The recording in progress. A push holds the read lock for its whole duration (so that
+    /// starting or stopping a recording never splits a push), and, while recording, the
+    /// recorder's ordering lock from before it touches a buffer until its copy is queued.
+    recorder: RwLock<Option<Recorder>>,
+}
+
+/// What `inputs` takes from the buffers under their locks.
+struct Snapshot {
+    poses: PoseBuffer,
+    reference: Pose,
+    slots: Vec<Option<Arc<StoredLidar>>>,
+    ref_sweep: Arc<StoredLidar>,
+    radar_frames: Vec<Vec<Arc<StoredRadar>>>,
+    radars_known: Vec<(u32, Option<i64>)>,
+    map: Option<Arc<MapRaster>>,
+    t0: Instant,
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// Most recycled occupancy buffers kept.
@@ -142,6 +168,7 @@ impl Pipeline {
             model: RwLock::new(None),
             decode: RwLock::new(DecodeConfig { score_threshold: cfg.detection.score_threshold, ..DecodeConfig::default() }),
             newest_ref_us: AtomicI64::new(i64::MIN),
+            recorder: RwLock::new(None),
             cfg,
         })
     }
@@ -154,7 +181,12 @@ impl Pipeline {
     /// Pushes an ego pose (vehicle → world) at `t` µs.
     pub fn push_pose(&self, t: i64, pose: Pose) -> Result<()> {
         check_time(t, "ego pose")?;
-        write(&self.poses).push(t, pose)
+        let rec = read(&self.recorder);
+        let Some(r) = rec.as_ref() else { return write(&self.poses).push(t, pose) };
+        let _order = r.order();
+        write(&self.poses).push(t, pose)?;
+        r.send(&Record::Pose { t_us: t, pose });
+        Ok(())
     }
 
     /// Pushes an ego pose given as a column-major `double[16]`.
@@ -173,11 +205,21 @@ impl Pipeline {
     /// Pushes a decoded lidar sweep.
     pub fn push_lidar(&self, sweep: LidarSweep) -> Result<()> {
         check_time(sweep.timestamp_us, "lidar sweep")?;
+        let rec = read(&self.recorder);
+        let _order = rec.as_ref().map(|r| r.order());
         lock(&self.lidar).check_append(sweep.timestamp_us)?;
         let pose = self.pose_for_push(sweep.timestamp_us, &format!("lidar sweep at {} µs", sweep.timestamp_us))?;
         let (t, skipped) = (sweep.timestamp_us, sweep.skipped_non_finite);
         let stored = StoredLidar::from_sweep(sweep, pose);
+        // The copy for the recording is its encoding, made before the sweep moves into the
+        // buffer and queued only once the buffer took it.
+        let body = rec.as_ref().map(|_| crate::recording::format::lidar_body(&stored).0);
         lock(&self.lidar).push(stored)?;
+        if let (Some(r), Some(b)) = (rec.as_ref(), body) {
+            r.send_body(b);
+        }
+        drop(_order);
+        drop(rec);
         if skipped > 0 {
             log::info(("lidar points skipped", 0), || format!("lidar sweep at {t} µs: skipped {skipped} point(s) with a non-finite field (lidar.skip_non_finite)"));
         }
@@ -202,11 +244,19 @@ impl Pipeline {
     /// Pushes a decoded radar frame.
     pub fn push_radar(&self, frame: RadarFrame) -> Result<()> {
         check_time(frame.timestamp_us, "radar frame")?;
+        let rec = read(&self.recorder);
+        let _order = rec.as_ref().map(|r| r.order());
         lock(&self.radar).check_append(frame.sensor_id, frame.timestamp_us)?;
         let pose = self.pose_for_push(frame.timestamp_us, &format!("radar frame from sensor {} at {} µs", frame.sensor_id, frame.timestamp_us))?;
         let (t, id) = (frame.timestamp_us, frame.sensor_id);
         let stored = StoredRadar::from_frame(frame, pose);
+        let body = rec.as_ref().map(|_| crate::recording::format::radar_body(&stored).0);
         lock(&self.radar).push(stored)?;
+        if let (Some(r), Some(b)) = (rec.as_ref(), body) {
+            r.send_body(b);
+        }
+        drop(_order);
+        drop(rec);
         self.warn_if_late(t, &format!("radar frame from sensor {id}"), 1);
         Ok(())
     }
@@ -221,6 +271,11 @@ impl Pipeline {
     pub fn set_map(&self, map: MapRaster) -> Result<()> {
         if map.channels != self.cfg.map.channels {
             return Err(Error::MapChannelMismatch(format!("map has {} channels, the config expects {}", map.channels, self.cfg.map.channels)));
+        }
+        let rec = read(&self.recorder);
+        let _order = rec.as_ref().map(|r| r.order());
+        if let Some(r) = rec.as_ref() {
+            r.send_body(crate::recording::format::map_body(&map).0);
         }
         *write(&self.map) = Some(Arc::new(map));
         Ok(())
@@ -242,15 +297,32 @@ impl Pipeline {
     /// device and makes them the model that [`Pipeline::run`] uses.
     pub fn load_model(&self, path: &std::path::Path) -> Result<()> {
         let device = crate::model::device::device_for(self.cfg.device)?;
-        let (net, net_cfg) = crate::model::weights::load(path, &self.cfg, &device)?;
-        *write(&self.model) = Some(Arc::new(Model { net, net_cfg, device }));
+        let bytes = std::fs::read(path).map_err(|e| Error::Weights(format!("cannot read weights file {}: {e}", path.display())))?;
+        let weights_sha256 = sha256_hex(&bytes);
+        let (net, net_cfg) = crate::model::weights::load_bytes(bytes, &path.display().to_string(), &self.cfg, &device)?;
+        *write(&self.model) = Some(Arc::new(Model { net, net_cfg, device, weights_path: path.to_path_buf(), weights_sha256 }));
         log::info(("model loaded", 0), || format!("model loaded from {}", path.display()));
         Ok(())
     }
 
     /// Replaces the decoding settings (score threshold, top-k, NMS IoU, most detections).
     pub fn set_decode_config(&self, d: DecodeConfig) {
+        let rec = read(&self.recorder);
+        let _order = rec.as_ref().map(|r| r.order());
+        if let Some(r) = rec.as_ref() {
+            r.send(&Record::Decode(d));
+        }
         *write(&self.decode) = d;
+    }
+
+    /// The decoding settings in use.
+    pub fn decode_config(&self) -> DecodeConfig {
+        *read(&self.decode)
+    }
+
+    /// SHA-256 (lowercase hex) of the loaded weights file, when a model is loaded.
+    pub fn weights_sha256(&self) -> Option<String> {
+        read(&self.model).as_ref().map(|m| m.weights_sha256.clone())
     }
 
     /// True when a model is loaded.
@@ -258,12 +330,121 @@ impl Pipeline {
         read(&self.model).is_some()
     }
 
+    /// Starts recording to `path` (created or truncated): the header (library version, this
+    /// pipeline's config, the weights file's path and SHA-256), then the state already held (poses,
+    /// lidar sweeps, radar frames and known radars, the map, the decoding settings) and from then
+    /// on every successful push and every `inputs`/`run` call, each run's result included (see
+    /// [`crate::recording`] and docs/RECORDING.md). Waits for pushes in flight to finish. Fails with
+    /// `Error::Recording` when already recording or the file cannot be created.
+    pub fn start_recording(&self, path: &std::path::Path) -> Result<()> {
+        let mut slot = write(&self.recorder);
+        if let Some(r) = slot.as_ref() {
+            return Err(Error::Recording(format!("already recording to {}; stop that recording first", r.path().display())));
+        }
+        let (weights_path, weights_sha256) = match read(&self.model).as_ref() {
+            Some(m) => (m.weights_path.display().to_string(), m.weights_sha256.clone()),
+            None => (String::new(), String::new()),
+        };
+        let started_unix_us = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_micros() as i64).unwrap_or(0);
+        let header = Header { library_version: crate::VERSION.to_string(), config_json: self.cfg.to_json(), weights_path, weights_sha256, started_unix_us };
+        let r = Recorder::start(path, &header)?;
+        // The write lock keeps every push and snapshot out while the held state is copied.
+        for &(t, pose) in read(&self.poses).iter() {
+            r.send(&Record::Pose { t_us: t, pose });
+        }
+        for s in lock(&self.lidar).iter() {
+            r.send_body(crate::recording::format::lidar_body(s).0);
+        }
+        {
+            let rb = lock(&self.radar);
+            for f in rb.iter() {
+                r.send_body(crate::recording::format::radar_body(f).0);
+            }
+            for (sensor_id, first_us, last_us) in rb.sensors() {
+                r.send(&Record::RadarSensor { sensor_id, first_us, last_us });
+            }
+        }
+        if let Some(m) = read(&self.map).as_ref() {
+            r.send_body(crate::recording::format::map_body(m).0);
+        }
+        r.send(&Record::Decode(*read(&self.decode)));
+        r.send(&Record::StateEnd);
+        log::info(("recording", 0), || format!("recording to {}", path.display()));
+        *slot = Some(r);
+        Ok(())
+    }
+
+    /// Stops the recording (if any): waits for pushes in flight, writes what is queued and the end
+    /// record, and syncs the file. `Ok(None)` when not recording; `Error::Recording` when writing
+    /// failed (the file then holds every record up to the failure).
+    pub fn stop_recording(&self) -> Result<Option<crate::recording::Summary>> {
+        let r = write(&self.recorder).take();
+        let Some(r) = r else { return Ok(None) };
+        let s = r.stop();
+        if let Ok(Some(s)) = &s {
+            log::info(("recording", 1), || format!("recording to {} stopped: {} records, {} bytes, {} dropped", r.path().display(), s.records, s.bytes, s.dropped));
+        }
+        s
+    }
+
+    /// The file being recorded to, if any.
+    pub fn recording_path(&self) -> Option<std::path::PathBuf> {
+        read(&self.recorder).as_ref().map(|r| r.path().to_path_buf())
+    }
+
+    /// Applies one record of a recording to this pipeline (replay): pushes go straight into the
+    /// buffers as they were held, `Inputs` builds the inputs, `Run` runs. Returns the run's number
+    /// and output for a `Run` record, `None` otherwise. Records that carry no state (results,
+    /// gaps, the end of the state snapshot) are ignored. An invalid record (one that the buffers
+    /// refuse, e.g. out of time order) is an error and changes nothing.
+    pub fn apply_record(&self, rec: &Record) -> Result<Option<(u64, Result<RunOutput>)>> {
+        match rec {
+            Record::Pose { t_us, pose } => self.push_pose(*t_us, *pose)?,
+            Record::Lidar(s) => {
+                check_time(s.timestamp_us, "lidar sweep")?;
+                lock(&self.lidar).push(s.clone())?;
+            }
+            Record::Radar(f) => {
+                check_time(f.timestamp_us, "radar frame")?;
+                lock(&self.radar).push(f.clone())?;
+            }
+            Record::Map(m) => self.set_map(m.clone())?,
+            Record::RadarSensor { sensor_id, first_us, last_us } => lock(&self.radar).restore_sensor(*sensor_id, *first_us, *last_us)?,
+            Record::Decode(d) => self.set_decode_config(*d),
+            Record::Inputs { t_ref_us } => {
+                if let Ok(i) = self.inputs(*t_ref_us) {
+                    self.recycle(i);
+                }
+            }
+            Record::Run { seq, t_ref_us } => return Ok(Some((*seq, self.run(*t_ref_us)))),
+            Record::Result { .. } | Record::Gap { .. } | Record::StateEnd | Record::End { .. } => {}
+        }
+        Ok(None)
+    }
+
     /// Runs buffers → features → network → decode for `t_ref` (µs).
     pub fn run(&self, t_ref: i64) -> Result<RunOutput> {
         let Some(model) = read(&self.model).clone() else {
             return Err(Error::NoModel("this context was created without weights; pass a weights file to liranet_context_create".into()));
         };
-        let inputs = self.inputs(t_ref)?;
+        let (snap, ticket) = self.snapshot_recorded(t_ref, true);
+        let out = snap.and_then(|s| self.build(t_ref, s)).and_then(|inputs| self.infer(&model, t_ref, inputs));
+        if let Some((sink, seq)) = ticket {
+            let msg;
+            let outcome = match &out {
+                Ok(o) => Ok(o.detections.as_slice()),
+                Err(e) => {
+                    msg = e.to_string();
+                    Err(msg.as_str())
+                }
+            };
+            sink.send(&Record::Result { seq, bytes: encode_result(t_ref, outcome) });
+        }
+        out
+    }
+
+    /// Network and decoding on built inputs.
+    fn infer(&self, model: &Model, t_ref: i64, inputs: BevInputs) -> Result<RunOutput> {
         let t0 = Instant::now();
         let cfg = &self.cfg;
         let batch = crate::model::input::batch(&[&inputs], &model.device);
@@ -313,6 +494,30 @@ impl Pipeline {
 
     /// Builds the network inputs for reference time `t_ref` (µs).
     pub fn inputs(&self, t_ref: i64) -> Result<BevInputs> {
+        let (snap, _) = self.snapshot_recorded(t_ref, false);
+        self.build(t_ref, snap?)
+    }
+
+    /// Takes the buffers' snapshot for `t_ref`; while recording, under the ordering lock, with the
+    /// run (and its number, for the result) or the inputs call recorded at that point.
+    fn snapshot_recorded(&self, t_ref: i64, run: bool) -> (Result<Snapshot>, Option<(Sink, u64)>) {
+        let rec = read(&self.recorder);
+        let Some(r) = rec.as_ref() else { return (self.snapshot(t_ref), None) };
+        let mut order = r.order();
+        let snap = self.snapshot(t_ref);
+        if run {
+            let seq = *order;
+            *order += 1;
+            r.send(&Record::Run { seq, t_ref_us: t_ref });
+            (snap, Some((r.sink(), seq)))
+        } else {
+            r.send(&Record::Inputs { t_ref_us: t_ref });
+            (snap, None)
+        }
+    }
+
+    /// Buffering: the snapshots and the selection of sweeps and frames for `t_ref`.
+    fn snapshot(&self, t_ref: i64) -> Result<Snapshot> {
         check_time(t_ref, "reference time")?;
         let cfg = &self.cfg;
         let t0 = Instant::now();
@@ -351,6 +556,14 @@ impl Pipeline {
         };
         let radars_known = if cfg.radar.enabled { lock(&self.radar).radars_at(t_ref) } else { Vec::new() };
         let map = read(&self.map).clone();
+        Ok(Snapshot { poses, reference, slots, ref_sweep, radar_frames, radars_known, map, t0 })
+    }
+
+    /// Motion compensation and features from a snapshot.
+    fn build(&self, t_ref: i64, s: Snapshot) -> Result<BevInputs> {
+        let cfg = &self.cfg;
+        let Snapshot { poses, reference, slots, ref_sweep, radar_frames, radars_known, map, t0 } = s;
+        let m = radar_frames.len();
         let t1 = Instant::now();
         // --- motion compensation ----------------------------------------------------------
         let transforms: Vec<Option<Pose>> =

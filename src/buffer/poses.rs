@@ -49,6 +49,11 @@ impl PoseBuffer {
         self.poses.is_empty()
     }
 
+    /// The poses held, oldest first.
+    pub fn iter(&self) -> impl Iterator<Item = &(i64, Pose)> {
+        self.poses.iter()
+    }
+
     /// Oldest and newest timestamps held.
     pub fn span(&self) -> Option<(i64, i64)> {
         Some((self.poses.front()?.0, self.poses.back()?.0))

@@ -130,6 +130,11 @@ impl LidarBuffer {
         Ok(())
     }
 
+    /// The sweeps held, oldest first.
+    pub fn iter(&self) -> impl Iterator<Item = &Arc<StoredLidar>> {
+        self.sweeps.iter()
+    }
+
     /// Number of sweeps held.
     pub fn len(&self) -> usize {
         self.sweeps.len()
@@ -210,6 +215,38 @@ impl RadarBuffer {
         {
             self.frames.pop_front();
         }
+        Ok(())
+    }
+
+    /// The frames held, in time order.
+    pub fn iter(&self) -> impl Iterator<Item = &Arc<StoredRadar>> {
+        self.frames.iter()
+    }
+
+    /// Every radar ever pushed: id, first and newest frame time, by id.
+    pub fn sensors(&self) -> Vec<(u32, i64, i64)> {
+        let mut v: Vec<(u32, i64, i64)> = self.first_per_sensor.iter().map(|(&id, &first)| (id, first, self.last_per_sensor[&id])).collect();
+        v.sort_unstable();
+        v
+    }
+
+    /// Registers a radar with its first and newest frame times (replaying a recording's state
+    /// snapshot, after its frames). Fails when it would exceed the radar limit or move the newest
+    /// time backwards.
+    pub fn restore_sensor(&mut self, id: u32, first: i64, last: i64) -> Result<()> {
+        if first > last {
+            return Err(Error::InvalidArgument(format!("radar sensor {id}: first frame {first} µs after its newest {last} µs")));
+        }
+        if let Some(&held) = self.last_per_sensor.get(&id) {
+            if held > last {
+                return Err(Error::NonMonotonic(format!("radar sensor {id}: newest frame {held} µs is after {last} µs")));
+            }
+        } else if self.last_per_sensor.len() >= self.max_sensors {
+            return Err(Error::InvalidArgument(format!("radar sensor id {id}: already {} radars registered (limit {})", self.last_per_sensor.len(), self.max_sensors)));
+        }
+        self.last_per_sensor.insert(id, last);
+        let f = self.first_per_sensor.entry(id).or_insert(first);
+        *f = (*f).min(first);
         Ok(())
     }
 

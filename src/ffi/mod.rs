@@ -4,7 +4,7 @@
 //! One file per exported type family (after rustls-ffi): [`status`] (status codes, messages,
 //! version), [`context`] (create / destroy / errors / config), [`push`] (sensor streams and the
 //! map), [`inputs`] (the BEV tensors for a reference time), [`run`] (inference and results),
-//! [`log`] (the host's log callback).
+//! [`log`] (the host's log callback), [`recording`] (the flight recorder).
 //!
 //! Handles: `liranet_context*` values are opaque ids looked up in a registry, never dereferenced,
 //! so a destroyed or forged handle is detected and answered with `LIRANET_STATUS_INVALID_CONTEXT`
@@ -15,6 +15,7 @@ pub mod context;
 pub mod inputs;
 pub mod log;
 pub mod push;
+pub mod recording;
 pub mod run;
 pub mod status;
 

@@ -71,6 +71,10 @@ pub enum liranet_status {
     LIRANET_STATUS_INTERNAL = 20,
     /// The config's device (`"gpu"`) cannot be brought up: no wgpu adapter or a driver failure.
     LIRANET_STATUS_DEVICE_UNAVAILABLE = 21,
+    /// A recording cannot be started (already recording, the file cannot be created) or failed
+    /// while writing (disk full: the message says after how many records); pushes and runs are
+    /// not affected by a recording's failure.
+    LIRANET_STATUS_RECORDING = 22,
 }
 
 /// Maps a runtime error to its status code.
@@ -98,6 +102,7 @@ pub fn from_error(e: &Error) -> liranet_status {
         Error::BufferTooSmall(_) => LIRANET_STATUS_BUFFER_TOO_SMALL,
         Error::Internal(_) => LIRANET_STATUS_INTERNAL,
         Error::DeviceUnavailable(_) => LIRANET_STATUS_DEVICE_UNAVAILABLE,
+        Error::Recording(_) => LIRANET_STATUS_RECORDING,
     }
 }
 
@@ -135,6 +140,7 @@ pub extern "C" fn liranet_status_str(status: i32) -> *const c_char {
         19 => b"buffer too small\0",
         20 => b"internal error\0",
         21 => b"device unavailable\0",
+        22 => b"recording error\0",
         _ => b"unknown status\0",
     };
     s.as_ptr() as *const c_char
@@ -162,7 +168,7 @@ mod tests {
     #[test]
     fn every_status_has_its_own_description() {
         let mut seen = std::collections::HashSet::new();
-        for s in 0..=20 {
+        for s in 0..=22 {
             // SAFETY-free check through CStr on a static string.
             let p = liranet_status_str(s);
             let text = unsafe { std::ffi::CStr::from_ptr(p) }.to_str().unwrap().to_string();

@@ -105,6 +105,32 @@ if(LIRANET_SCENES AND LIRANET_MODEL)
   add_test(NAME overtake.empty_road COMMAND test_overtake ${LIRANET_SCENES}/empty ${LIRANET_MODEL} empty)
 endif()
 
+# The flight recorder (issue 11, points 1 and 2): a scene pushed from several threads, recorded,
+# replayed bit for bit by `liranet replay`; and a recording cut at 1000 offsets.
+add_executable(test_recording test_recording.c)
+set_target_properties(test_recording PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(test_recording PRIVATE ${_warn} ${_san})
+target_link_options(test_recording PRIVATE ${_san})
+target_link_libraries(test_recording PRIVATE liranet::liranet Threads::Threads m)
+set(LIRANET_CLI "" CACHE FILEPATH "The liranet command-line tool (target/release/liranet)")
+if(LIRANET_SCENES AND LIRANET_MODEL AND LIRANET_CLI)
+  add_test(NAME recording.replay_bit_exact COMMAND test_recording replay ${LIRANET_SCENES}/overtake-left ${LIRANET_MODEL} ${LIRANET_CLI} ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME recording.truncated_1000 COMMAND test_recording truncated ${LIRANET_SCENES}/overtake-left ${LIRANET_MODEL} ${LIRANET_CLI} ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+
+# The soak (issue 11, point 7): a real-time stream through the C ABI for minutes to an hour, so
+# it is a target only — not built by default, not a ctest. scripts/soak.sh builds and runs it
+# (without sanitizers, which would change both memory and latency), with
+# -DLIRANET_SOAK_RECORDING=ON when the installed header has liranet_context_start_recording.
+option(LIRANET_SOAK_RECORDING "Build the soak with a rotating recording (needs the recording API)" OFF)
+add_executable(soak EXCLUDE_FROM_ALL soak.c)
+set_target_properties(soak PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(soak PRIVATE ${_warn})
+target_link_libraries(soak PRIVATE liranet::liranet Threads::Threads m)
+if(LIRANET_SOAK_RECORDING)
+  target_compile_definitions(soak PRIVATE SOAK_WITH_RECORDING)
+endif()
+
 # One ctest per bad-input case, read from the case table in test_errors.c.
 file(STRINGS test_errors.c _cases REGEX "^    \\{\"[a-z0-9_]+\", test_")
 foreach(_line IN LISTS _cases)

@@ -1,5 +1,5 @@
 //! `liranet`: the project's command-line tool — simulate, render, train, evaluate, ablate,
-//! inspect configs. Each command's flags and handler live in `cli/<command>.rs`; this file holds the command
+//! replay recordings, inspect configs. Each command's flags and handler live in `cli/<command>.rs`; this file holds the command
 //! list and the dispatch.
 
 use clap::{Parser, Subcommand};
@@ -40,6 +40,9 @@ enum Cmd {
     Ablate(cli::ablate::Args),
     /// Print a preset's config JSON, or validate a config file, or print tensor shapes.
     Config(cli::config::Args),
+    /// Re-run a flight recording (`liranet_context_start_recording`) through a fresh pipeline:
+    /// every result as JSON, compared byte for byte with the recorded one.
+    Replay(cli::replay::Args),
     /// Inspect a nuScenes-format dataset as liranet reads it (`stats`, `dump`).
     Dataset(cli::dataset::Args),
 }
@@ -57,5 +60,6 @@ fn main() {
         Cmd::Calibrate(args) => cli::calibrate::run(args),
         Cmd::Config(args) => cli::config::run(args),
         Cmd::Dataset(args) => cli::dataset::run(args),
+        Cmd::Replay(args) => cli::replay::run(args),
     }
 }

@@ -41,10 +41,24 @@ pub struct Args {
     /// The other nuScenes options.
     #[command(flatten)]
     ns: super::NuscenesOptions,
+    /// A flight recording as the data source: refused with an explanation, since a recording
+    /// holds what the car pushed but no ground truth to score against (`liranet replay` re-runs
+    /// it, `liranet render --recording` draws it).
+    #[arg(long, conflicts_with = "nuscenes")]
+    recording: Option<PathBuf>,
 }
 
 pub fn run(args: Args) {
-    let Args { models, seeds, seconds, plots, out, diagnostics, nuscenes, ns } = args;
+    let Args { models, seeds, seconds, plots, out, diagnostics, nuscenes, ns, recording } = args;
+    if let Some(r) = recording {
+        // Read it first, so that a file that is not a recording gets that message instead.
+        let f = std::fs::File::open(&r).unwrap_or_else(|e| fail(format!("{}: {e}", r.display())));
+        liranet::recording::Reader::new(std::io::BufReader::new(f)).unwrap_or_else(|e| fail(format!("{}: {e}", r.display())));
+        fail(format!(
+            "{}: a recording holds the sensor data and the results of a drive but no ground-truth labels, so there is nothing to evaluate it against; re-run it with `liranet replay --recording FILE`, draw it with `liranet render --recording FILE`, or evaluate on labelled data (--seeds or --nuscenes)",
+            r.display()
+        ));
+    }
     let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     use liranet_tools::data::nuscenes::replay as nr;
     use liranet_tools::eval::{diagnostics as dg, plots as pl, protocol, tables};

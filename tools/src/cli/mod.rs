@@ -13,6 +13,7 @@ pub mod dataset;
 pub mod eval;
 pub mod info;
 pub mod render;
+pub mod replay;
 pub mod sanity;
 pub mod simulate;
 pub mod train;
