@@ -73,7 +73,7 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/libliranet.a" DESTINATION "${CMAKE_IN
 install(FILES "${LIRANET_ROOT}/include/liranet.h" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 # The config reference and a valgrind suppression file for the library's process-lifetime globals
 # (valgrind --suppressions=<prefix>/share/liranet/liranet.supp).
-install(FILES "${LIRANET_ROOT}/docs/CONFIG.md" DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+install(FILES "${LIRANET_ROOT}/docs/CONFIG.md" "${LIRANET_ROOT}/docs/RECORDING.md" DESTINATION "${CMAKE_INSTALL_DOCDIR}")
 install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/liranet.supp" DESTINATION "${CMAKE_INSTALL_DATADIR}/liranet")
 
 configure_package_config_file(

@@ -27,7 +27,8 @@ for w in overtake-left overtake-right empty; do
   ./target/release/liranet simulate --scripted "$w" --seed 11 --seconds 5 --out "$BUILD/scenes/$w" >/dev/null
 done
 cmake -S tests/c -B "$BUILD/ctest" -DCMAKE_PREFIX_PATH="$PREFIX" -DLIRANET_SANITIZE=ON \
-  -DLIRANET_SCENES="$BUILD/scenes" -DLIRANET_MODEL="$ROOT/models/liranet-compact.safetensors" >/dev/null
+  -DLIRANET_SCENES="$BUILD/scenes" -DLIRANET_MODEL="$ROOT/models/liranet-compact.safetensors" \
+  -DLIRANET_CLI="$ROOT/target/release/liranet" >/dev/null
 cmake --build "$BUILD/ctest" -j2
 ctest --test-dir "$BUILD/ctest" --output-on-failure
 
