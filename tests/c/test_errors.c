@@ -589,13 +589,49 @@ static int test_run_without_model(void) {
 }
 
 static int test_status_strings(void) {
-  for (int s = 0; s <= LIRANET_STATUS_DEVICE_UNAVAILABLE; ++s) {
+  for (int s = 0; s <= LIRANET_STATUS_RECORDING; ++s) {
     CHECK(liranet_status_str((liranet_status)s) != NULL);
     CHECK(strcmp(liranet_status_str((liranet_status)s), "unknown status") != 0);
   }
   CHECK(strcmp(liranet_status_str(-3), "unknown status") == 0);
-  CHECK(strcmp(liranet_status_str(LIRANET_STATUS_DEVICE_UNAVAILABLE + 1), "unknown status") == 0);
+  CHECK(strcmp(liranet_status_str(LIRANET_STATUS_RECORDING + 1), "unknown status") == 0);
   CHECK(strcmp(liranet_version(), LIRANET_VERSION_STRING) == 0);
+  return 0;
+}
+
+/* The flight recorder's refusals: NULL and empty paths, a folder that does not exist, a second
+ * start; each leaves the context usable and the first recording intact. */
+static int test_recording_refusals(void) {
+  fixture f;
+  if (setup(&f)) return 1;
+  CHECK_STATUS(liranet_context_start_recording(f.ctx, NULL), LIRANET_STATUS_NULL_POINTER);
+  CHECK_STATUS(liranet_context_start_recording(f.ctx, ""), LIRANET_STATUS_INVALID_ARGUMENT);
+  CHECK(message_says(f.ctx, "path is empty") == 0);
+  CHECK_STATUS(liranet_context_start_recording(f.ctx, "/nonexistent-liranet-dir/x.lrec"), LIRANET_STATUS_RECORDING);
+  CHECK(message_says(f.ctx, "/nonexistent-liranet-dir/x.lrec") == 0);
+  CHECK_STATUS(liranet_context_start_recording(NULL, "x.lrec"), LIRANET_STATUS_NULL_POINTER);
+  CHECK_STATUS(liranet_context_stop_recording(NULL), LIRANET_STATUS_NULL_POINTER);
+  CHECK_STATUS(liranet_context_stop_recording(f.ctx), LIRANET_STATUS_OK); /* not recording: a no-op */
+  char path[] = "test_errors_recording.lrec";
+  CHECK_STATUS(liranet_context_start_recording(f.ctx, path), LIRANET_STATUS_OK);
+  CHECK_STATUS(liranet_context_start_recording(f.ctx, path), LIRANET_STATUS_RECORDING);
+  CHECK(message_says(f.ctx, "already recording") == 0);
+  double m[16];
+  pose_xy_yaw(10.0, 0.0, 0.0, m);
+  CHECK_STATUS(liranet_push_pose(f.ctx, 1010000, m), LIRANET_STATUS_OK);
+  CHECK_STATUS(liranet_context_stop_recording(f.ctx), LIRANET_STATUS_OK);
+  /* The file: magic, version 1, and more than a header (the held state and the pose). */
+  FILE *fp = fopen(path, "rb");
+  CHECK(fp != NULL);
+  unsigned char head[12];
+  CHECK(fread(head, 1, 12, fp) == 12);
+  fseek(fp, 0, SEEK_END);
+  long len = ftell(fp);
+  fclose(fp);
+  remove(path);
+  CHECK(memcmp(head, "LIRAREC\0\1\0\0\0", 12) == 0);
+  CHECK(len > 1000);
+  teardown(&f);
   return 0;
 }
 
@@ -651,6 +687,7 @@ static const test_case TESTS[] = {
     {"timestamp_out_of_range", test_timestamp_out_of_range},
     {"run_without_model", test_run_without_model},
     {"status_strings", test_status_strings},
+    {"recording_refusals", test_recording_refusals},
 };
 
 int main(int argc, char **argv) {
