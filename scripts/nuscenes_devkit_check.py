@@ -211,6 +211,28 @@ def main():
     if stats["radar_points"] != radar_sum:
         fail(f"stats radar_points: liranet {stats['radar_points']}, devkit {radar_sum}")
 
+    # Map expansions: the devkit's NuScenesMap loads each file (every layer it expects present) and
+    # discretises every lane as liranet does. Its location list is fixed to the four real maps,
+    # so the exported locations are added to it for the check.
+    from nuscenes.map_expansion import map_api
+    for loc, exp in dump.get("map_expansion", {}).items():
+        if loc not in map_api.locations:
+            map_api.locations.append(loc)
+        nmap = map_api.NuScenesMap(dataroot=a.dataroot, map_name=loc)
+        dev = nmap.discretize_lanes(list(exp["lanes"].keys()), exp["resolution_m"])
+        for tok, poses in exp["lanes"].items():
+            if len(dev[tok]) != len(poses):
+                fail(f"map {loc} lane {tok}: devkit {len(dev[tok])} poses, liranet {len(poses)}")
+                continue
+            for p, q in zip(dev[tok], poses):
+                if not close(p[:2], q[:2], 1e-9) or abs(wrap(p[2] - q[2])) > 1e-9:
+                    fail(f"map {loc} lane {tok}: devkit pose {p}, liranet {q}")
+                    break
+            checked["lane_poses"] = checked.get("lane_poses", 0) + len(poses)
+        if len(nmap.lane) + len(nmap.lane_connector) != len(exp["lanes"]):
+            fail(f"map {loc}: devkit {len(nmap.lane)} lanes + {len(nmap.lane_connector)} connectors, liranet {len(exp['lanes'])}")
+    print(f"map expansions: {len(dump.get('map_expansion', {}))}, lane poses compared: {checked.get('lane_poses', 0)}")
+
     print(f"devkit: {len(nusc.scene)} scenes, {len(nusc.sample)} samples, {len(nusc.sample_data)} sample_data, "
           f"{vehicle_anns} vehicle annotations ({prefix_anns} with the 'vehicle.' prefix), {lidar_sum} lidar points, "
           f"radar {radar_sum}")

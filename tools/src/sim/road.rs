@@ -412,20 +412,7 @@ impl RoadNetwork {
         let (w, h) = ((2.0 * e / mpp).ceil() as usize, (2.0 * e / mpp).ceil() as usize);
         let origin = [-e, -e];
         let mut img = vec![0u8; w * h * 3];
-        let stamp = |img: &mut Vec<u8>, p: V2, r: f64, ch: usize| {
-            let (cx, cy) = ((p[0] - origin[0]) / mpp, (p[1] - origin[1]) / mpp);
-            let rr = r / mpp;
-            let (x0, x1) = ((cx - rr).floor().max(0.0) as usize, ((cx + rr).ceil() as usize).min(w - 1));
-            let (y0, y1) = ((cy - rr).floor().max(0.0) as usize, ((cy + rr).ceil() as usize).min(h - 1));
-            for yy in y0..=y1 {
-                for xx in x0..=x1 {
-                    let (dx, dy) = (xx as f64 - cx, yy as f64 - cy);
-                    if dx * dx + dy * dy <= rr * rr {
-                        img[(yy * w + xx) * 3 + ch] = 255;
-                    }
-                }
-            }
-        };
+        let stamp = |img: &mut Vec<u8>, p: V2, r: f64, ch: usize| stamp_disc(img, w, h, origin, mpp, p, r, ch);
         for lane in &self.lanes {
             let len = lane.length();
             let mut s = 0.0;
@@ -445,6 +432,28 @@ impl RoadNetwork {
             }
         }
         (img, w, h, origin)
+    }
+}
+
+/// Sets channel `ch` of every pixel of an HWC 3-channel u8 raster (`w × h`, pixel (0, 0) centred
+/// at `origin`, `mpp` m/px) whose centre lies within `r` metres of `p` (the map's line style: the
+/// simulator's centrelines and boundaries, and the nuScenes reader's, are drawn with it).
+#[allow(clippy::too_many_arguments)]
+pub fn stamp_disc(img: &mut [u8], w: usize, h: usize, origin: V2, mpp: f64, p: V2, r: f64, ch: usize) {
+    let (cx, cy) = ((p[0] - origin[0]) / mpp, (p[1] - origin[1]) / mpp);
+    let rr = r / mpp;
+    if !(cx + rr >= 0.0 && cy + rr >= 0.0 && cx - rr <= (w - 1) as f64 && cy - rr <= (h - 1) as f64) {
+        return;
+    }
+    let (x0, x1) = ((cx - rr).floor().max(0.0) as usize, ((cx + rr).ceil() as usize).min(w - 1));
+    let (y0, y1) = ((cy - rr).floor().max(0.0) as usize, ((cy + rr).ceil() as usize).min(h - 1));
+    for yy in y0..=y1 {
+        for xx in x0..=x1 {
+            let (dx, dy) = (xx as f64 - cx, yy as f64 - cy);
+            if dx * dx + dy * dy <= rr * rr {
+                img[(yy * w + xx) * 3 + ch] = 255;
+            }
+        }
     }
 }
 

@@ -165,6 +165,9 @@ impl Exporter {
             std::fs::create_dir_all(d).map_err(|e| NuscError::Io { path: d.to_path_buf(), source: e })?;
         }
         BaseMap { width: bw, height: bh, mpp: BASEMAP_MPP, mask }.write_png(&map_path)?;
+        if let Some(world) = &sc.world {
+            write_expansion(&self.root, &logname, si, &world.net, offset, [bw as f64 * BASEMAP_MPP, bh as f64 * BASEMAP_MPP])?;
+        }
         let log_token = token(&format!("log/{si}"));
         self.log.push(LogRec { token: log_token.clone(), logfile: logname.clone(), vehicle: "liranet-sim".into(), date_captured: "2020-01-01".into(), location: logname.clone() });
         self.map.push(MapRec { token: map_token, log_tokens: vec![log_token.clone()], category: "semantic_prior".into(), filename: map_file });
@@ -460,4 +463,75 @@ pub fn export(scenes: &[Scene], root: &Path, version: &str) -> Result<Vec<SceneS
     let out = scenes.iter().map(|s| ex.add_scene(s)).collect::<Result<Vec<_>>>()?;
     ex.finish()?;
     Ok(out)
+}
+
+/// Spacing of the exported centreline pieces, m.
+const EXPANSION_STEP_M: f64 = 2.0;
+
+/// Writes `maps/expansion/<location>.json` (version 1.3) from the simulator's lanes: each lane
+/// within the basemap's extent (`canvas`, m) a `lane` (road lanes) or `lane_connector`
+/// (intersection paths) with the polygon of its strip, its centreline as straight arcline pieces
+/// about `EXPANSION_STEP_M` long in global coordinates (world + `offset`), and the lanes'
+/// connectivity; every other layer the devkit loads present and empty.
+fn write_expansion(root: &Path, location: &str, si: usize, net: &crate::sim::road::RoadNetwork, offset: [f64; 2], canvas: [f64; 2]) -> Result<()> {
+    use crate::sim::road::{LaneKind, add};
+    use serde_json::{Value, json};
+    let g = |p: [f64; 2]| {
+        let q = net.warp.apply(p);
+        [q[0] + offset[0], q[1] + offset[1]]
+    };
+    let inside = |p: [f64; 2]| p[0] >= 0.0 && p[1] >= 0.0 && p[0] <= canvas[0] && p[1] <= canvas[1];
+    let lane_tok = |id: usize| token(&format!("expansion/{si}/lane/{id}"));
+    let (mut nodes, mut polygons, mut lanes, mut connectors) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut arclines = serde_json::Map::new();
+    let mut kept = std::collections::HashSet::new();
+    for lane in &net.lanes {
+        let len = lane.length();
+        let n = (len / EXPANSION_STEP_M).ceil().max(1.0) as usize;
+        let samples: Vec<([f64; 2], [f64; 2])> = (0..=n).map(|k| lane.at(len * k as f64 / n as f64)).collect();
+        let centre: Vec<[f64; 2]> = samples.iter().map(|(p, _)| g(*p)).collect();
+        if !centre.iter().any(|p| inside(*p)) {
+            continue;
+        }
+        kept.insert(lane.id);
+        let tok = lane_tok(lane.id);
+        let half = net.lane_width / 2.0;
+        let left: Vec<[f64; 2]> = samples.iter().map(|(p, t)| g(add(*p, [-t[1], t[0]], half))).collect();
+        let right: Vec<[f64; 2]> = samples.iter().map(|(p, t)| g(add(*p, [t[1], -t[0]], half))).collect();
+        let mut ring = Vec::new();
+        for (k, q) in left.iter().chain(right.iter().rev()).enumerate() {
+            let nt = token(&format!("expansion/{si}/node/{}/{k}", lane.id));
+            nodes.push(json!({ "token": nt, "x": q[0], "y": q[1] }));
+            ring.push(Value::String(nt));
+        }
+        let pt = token(&format!("expansion/{si}/polygon/{}", lane.id));
+        polygons.push(json!({ "token": pt, "exterior_node_tokens": ring, "holes": [] }));
+        let paths: Vec<Value> = centre.windows(2).map(|w| serde_json::to_value(super::expansion::straight(w[0], w[1])).expect("json")).collect();
+        arclines.insert(tok.clone(), Value::Array(paths));
+        match lane.kind {
+            LaneKind::Road => lanes.push(json!({
+                "token": tok, "polygon_token": pt, "lane_type": "CAR", "from_edge_line_token": null, "to_edge_line_token": null,
+                "left_lane_divider_segments": [], "right_lane_divider_segments": []
+            })),
+            LaneKind::Connector => connectors.push(json!({ "token": tok, "polygon_token": pt })),
+        }
+    }
+    let mut connectivity = serde_json::Map::new();
+    for lane in net.lanes.iter().filter(|l| kept.contains(&l.id)) {
+        let incoming: Vec<String> = net.lanes.iter().filter(|m| kept.contains(&m.id) && m.next.contains(&lane.id)).map(|m| lane_tok(m.id)).collect();
+        let outgoing: Vec<String> = lane.next.iter().filter(|n| kept.contains(n)).map(|&n| lane_tok(n)).collect();
+        connectivity.insert(lane_tok(lane.id), json!({ "incoming": incoming, "outgoing": outgoing }));
+    }
+    let doc = json!({
+        "version": "1.3",
+        "canvas_edge": canvas,
+        "node": nodes, "line": [], "polygon": polygons,
+        "drivable_area": [], "road_segment": [], "road_block": [], "lane": lanes, "ped_crossing": [], "walkway": [],
+        "stop_line": [], "carpark_area": [], "road_divider": [], "lane_divider": [], "traffic_light": [],
+        "lane_connector": connectors, "arcline_path_3": arclines, "connectivity": connectivity,
+    });
+    let dir = root.join("maps").join("expansion");
+    std::fs::create_dir_all(&dir).map_err(|e| NuscError::Io { path: dir.clone(), source: e })?;
+    let path = dir.join(format!("{location}.json"));
+    std::fs::write(&path, serde_json::to_vec(&doc).expect("json")).map_err(|e| NuscError::Io { path, source: e })
 }

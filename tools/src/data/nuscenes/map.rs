@@ -69,10 +69,12 @@ impl BaseMap {
     }
 
     /// The runtime's 3-channel raster (HWC u8, rows along +y) of the square of half side
-    /// `half_extent` m around global `centre` at `mpp` m/px: channel 0 the drivable area
-    /// (nearest basemap pixel > 0), channels 1 and 2 (lane centrelines, road boundaries) empty
-    /// — a basemap carries neither.
-    pub fn to_map_data(&self, centre: [f64; 2], half_extent: f64, mpp: f64) -> MapData {
+    /// `half_extent` m around global `centre` at `mpp` m/px, in the simulator's map style:
+    /// channel 0 the drivable area (nearest basemap pixel > 0); channel 1 the lane centrelines
+    /// given (the map expansion's, discretised; none without one), drawn 0.3 m wide as the
+    /// simulator draws its own; channel 2 the road boundaries, the drivable pixels with a
+    /// non-drivable 4-neighbour (or the raster's edge is not one: only a real transition counts).
+    pub fn to_map_data(&self, centre: [f64; 2], half_extent: f64, mpp: f64, centrelines: &[Vec<[f64; 2]>]) -> MapData {
         let n = (2.0 * half_extent / mpp).ceil().max(1.0) as usize;
         let origin = [centre[0] - half_extent, centre[1] - half_extent];
         let mut data = vec![0u8; n * n * 3];
@@ -80,6 +82,30 @@ impl BaseMap {
             for i in 0..n {
                 if self.value_at(origin[0] + i as f64 * mpp, origin[1] + j as f64 * mpp) > 0 {
                     data[(j * n + i) * 3] = 255;
+                }
+            }
+        }
+        let drivable = |i: usize, j: usize| data[(j * n + i) * 3] > 0;
+        let mut edges = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                if drivable(i, j) && ((i > 0 && !drivable(i - 1, j)) || (i + 1 < n && !drivable(i + 1, j)) || (j > 0 && !drivable(i, j - 1)) || (j + 1 < n && !drivable(i, j + 1))) {
+                    edges.push(j * n + i);
+                }
+            }
+        }
+        for k in edges {
+            data[k * 3 + 2] = 255;
+        }
+        for line in centrelines {
+            for w in line.windows(2) {
+                // Points about every half pixel, as the simulator steps along its lanes.
+                let len = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
+                let steps = (len / (0.5 * mpp)).ceil().max(1.0) as usize;
+                for s in 0..=steps {
+                    let f = s as f64 / steps as f64;
+                    let p = [w[0][0] + f * (w[1][0] - w[0][0]), w[0][1] + f * (w[1][1] - w[0][1])];
+                    crate::sim::road::stamp_disc(&mut data, n, n, origin, mpp, p, 0.15, 1);
                 }
             }
         }

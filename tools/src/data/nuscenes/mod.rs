@@ -10,6 +10,7 @@
 //! runtime's push path) and [`Keyframe::to_frame_labels`] the boxes into its [`FrameLabels`].
 
 pub mod error;
+pub mod expansion;
 pub mod export;
 pub mod geom;
 pub mod map;
@@ -750,7 +751,23 @@ impl NuScenes {
             (x0, y0, x1, y1) = (x0.min(p[0]), y0.min(p[1]), x1.max(p[0]), y1.max(p[1]));
         }
         let half = 0.5 * (x1 - x0).max(y1 - y0) + margin;
-        Ok(Some(bm.to_map_data([0.5 * (x0 + x1), 0.5 * (y0 + y1)], half, mpp)))
+        let centrelines = match self.load_expansion(&stream.location)? {
+            Some(e) => e.centrelines(expansion::RESOLUTION_M),
+            None => Vec::new(),
+        };
+        Ok(Some(bm.to_map_data([0.5 * (x0 + x1), 0.5 * (y0 + y1)], half, mpp, &centrelines)))
+    }
+
+    /// The map expansion of a location (`maps/expansion/<location>.json`), if the dataset has one.
+    pub fn load_expansion(&self, location: &str) -> Result<Option<expansion::Expansion>> {
+        if location.is_empty() || location.contains(['/', '\\']) || location.starts_with('.') {
+            return Ok(None);
+        }
+        let path = self.root.join("maps").join("expansion").join(format!("{location}.json"));
+        if !path.exists() {
+            return Ok(None);
+        }
+        expansion::Expansion::read(&path).map(Some)
     }
 
     fn frame(&self, i: usize) -> Option<SensorFrame> {

@@ -123,5 +123,13 @@ pub fn dump(db: &NuScenes) -> Result<Value> {
             }));
         }
     }
-    Ok(json!({"version": db.version, "tables": tables, "sample_data_per_channel": per_channel, "files": files, "keyframes": keyframes, "future": {"step_s": spec.step_s, "steps": spec.steps}}))
+    // Map expansions of the logs' locations: every lane discretised as the reader does it.
+    let mut expansions = serde_json::Map::new();
+    for log in &db.log {
+        if let Some(e) = db.load_expansion(&log.location)? {
+            let lanes: serde_json::Map<String, Value> = e.lanes.iter().map(|(t, l)| (t.clone(), json!(super::expansion::discretize_lane(l, super::expansion::RESOLUTION_M)))).collect();
+            expansions.insert(log.location.clone(), json!({"version": e.version, "resolution_m": super::expansion::RESOLUTION_M, "lanes": lanes}));
+        }
+    }
+    Ok(json!({"version": db.version, "tables": tables, "sample_data_per_channel": per_channel, "files": files, "keyframes": keyframes, "future": {"step_s": spec.step_s, "steps": spec.steps}, "map_expansion": expansions}))
 }

@@ -156,6 +156,58 @@ fn nuscenes_round_trip_matches_native_scene() {
     assert!(md.data.chunks(3).any(|p| p[0] == 255));
 }
 
+/// Share of the `ch` pixels of raster `a` that have a `ch` pixel of raster `b` within `r` pixels
+/// (both 0.5 m/px HWC maps; `b`'s frame is `a`'s shifted by `shift` metres).
+fn near_share(a: &crate::sim::scene::MapData, b: &crate::sim::scene::MapData, shift: [f64; 2], ch: usize, r: i64) -> (usize, usize) {
+    let (mut near, mut total) = (0, 0);
+    for j in 0..a.height {
+        for i in 0..a.width {
+            if a.data[(j * a.width + i) * 3 + ch] == 0 {
+                continue;
+            }
+            let (wx, wy) = (a.pose[12] + i as f64 * a.mpp + shift[0], a.pose[13] + j as f64 * a.mpp + shift[1]);
+            let (bi, bj) = (((wx - b.pose[12]) / b.mpp).round() as i64, ((wy - b.pose[13]) / b.mpp).round() as i64);
+            if bi < r || bj < r || bi + r >= b.width as i64 || bj + r >= b.height as i64 {
+                continue;
+            }
+            total += 1;
+            let hit = (-r..=r).any(|dj| (-r..=r).any(|di| b.data[(((bj + dj) as usize) * b.width + (bi + di) as usize) * 3 + ch] > 0));
+            near += hit as usize;
+        }
+    }
+    (near, total)
+}
+
+#[test]
+fn nuscenes_map_has_the_simulators_centrelines_and_boundaries() {
+    // The exporter writes the map expansion (lane centrelines as arcline paths); the reader
+    // discretises them into channel 1 and draws channel 2 where the drivable area ends.
+    let fx = fixture();
+    let db = NuScenes::load(&fx.root, VERSION).unwrap();
+    let st = db.scene_stream(0, &FutureSpec::default()).unwrap();
+    let e = db.load_expansion(&st.location).unwrap().expect("the export writes a map expansion");
+    assert!(e.version.as_str() >= "1.3" && e.lanes.len() > 10, "{} lanes", e.lanes.len());
+    let md = db.scene_map(&st, 40.0, 0.5).unwrap().unwrap();
+    let native = &fx.scene.map;
+    let off = fx.summary.offset;
+    // Centrelines: the same lanes, as 2 m chords, drawn with the same 0.15 m disc. That style
+    // marks a pixel only where the line passes within 0.3 px of its centre, so a line running
+    // half-way between pixel centres leaves gaps — in the simulator's raster too — and a few
+    // millimetres of chord error move some gaps. Within 2 px (1 m; lanes are 3.5 m apart, so a
+    // neighbouring lane never counts) every pixel should have a partner but for such gaps.
+    let (near, total) = near_share(native, &md, off, 1, 2);
+    eprintln!("centrelines: {near} of {total} native pixels near a dataset one");
+    assert!(total > 200 && near * 100 >= total * 90, "native centreline pixels with a dataset one within 2 px: {near} of {total}");
+    let (near, total) = near_share(&md, native, [-off[0], -off[1]], 1, 2);
+    eprintln!("centrelines: {near} of {total} dataset pixels near a native one");
+    assert!(total > 200 && near * 100 >= total * 85, "dataset centreline pixels near a native one: {near} of {total}");
+    // Boundaries: the simulator's are the outer edges of the outermost lanes, the reader's the
+    // edge of the drivable area — where both exist they coincide within a pixel or two.
+    let (near, total) = near_share(native, &md, off, 2, 2);
+    eprintln!("boundaries: {near} of {total} native pixels near a dataset one");
+    assert!(total > 100 && near * 100 >= total * 80, "native boundary pixels near a dataset one: {near} of {total}");
+}
+
 #[test]
 fn nuscenes_stats_count_what_the_native_scene_holds() {
     let fx = fixture();
