@@ -115,6 +115,14 @@ impl ConvRelu {
     fn forward(&self, x: Tensor<4>) -> Tensor<4> {
         self.act.forward(self.conv.forward(x))
     }
+    /// [`Self::forward`], reporting `(layer, "conv")` and `(layer, "relu")` as each op ends.
+    fn forward_profiled(&self, x: Tensor<4>, layer: &'static str, on_op: &mut dyn FnMut(&'static str, &'static str)) -> Tensor<4> {
+        let y = self.conv.forward(x);
+        on_op(layer, "conv");
+        let y = self.act.forward(y);
+        on_op(layer, "relu");
+        y
+    }
 }
 
 fn upsample(x: Tensor<4>, hw: [usize; 2]) -> Tensor<4> {
@@ -161,6 +169,30 @@ impl Inception {
         };
         let c = upsample(c, hw);
         self.act.forward(self.fuse.forward(Tensor::cat(vec![a, b, c], 1)))
+    }
+
+    /// [`Self::forward`], reporting each op as it ends; `names`: the layer names of b1, b2, b4a,
+    /// b4b and the block itself (its up-sampling, concatenation and fuse).
+    fn forward_profiled(&self, x1: Tensor<4>, x2: Tensor<4>, x4: Tensor<4>, names: [&'static str; 5], on_op: &mut dyn FnMut(&'static str, &'static str)) -> Tensor<4> {
+        let hw = [x1.dims()[2], x1.dims()[3]];
+        let a = self.b1.forward_profiled(x1, names[0], on_op);
+        let b = self.b2.forward_profiled(x2, names[1], on_op);
+        let b = upsample(b, hw);
+        on_op(names[1], "upsample");
+        let c = self.b4a.forward_profiled(x4, names[2], on_op);
+        let c = match &self.b4b {
+            Some(m) => m.forward_profiled(c, names[3], on_op),
+            None => c,
+        };
+        let c = upsample(c, hw);
+        on_op(names[2], "upsample");
+        let x = Tensor::cat(vec![a, b, c], 1);
+        on_op(names[4], "cat");
+        let x = self.fuse.forward(x);
+        on_op(names[4], "fuse.conv");
+        let x = self.act.forward(x);
+        on_op(names[4], "fuse.relu");
+        x
     }
 }
 
@@ -354,6 +386,60 @@ impl LiRaNet {
         (det, p1)
     }
 
+    /// [`Self::forward`] with the same ops in the same order (outputs bit-identical, see the
+    /// tests), calling `on_op(layer, op)` as each op ends: for per-layer profiling
+    /// (`tools/examples/forward_layers.rs`). On an eager backend (flex), the time between two
+    /// calls is that op's time.
+    #[doc(hidden)]
+    pub fn forward_profiled(&self, lidar: Tensor<4>, radar_input: Option<&RadarBatch>, map: Tensor<4>, on_op: &mut dyn FnMut(&'static str, &'static str)) -> (Tensor<4>, Tensor<4>) {
+        let l1 = self.lidar[0].forward_profiled(lidar, "lidar_stem1", on_op);
+        let l2 = self.lidar[1].forward_profiled(l1.clone(), "lidar_stem2", on_op);
+        let l3 = self.lidar[2].forward_profiled(l2.clone(), "lidar_stem3", on_op);
+        let m1 = self.map[0].forward_profiled(map, "map_stem1", on_op);
+        let m2 = self.map[1].forward_profiled(m1.clone(), "map_stem2", on_op);
+        let m3 = self.map[2].forward_profiled(m2.clone(), "map_stem3", on_op);
+        let hw1 = [l1.dims()[2], l1.dims()[3]];
+        let (mut x1, mut x2, mut x3) = (vec![l1, m1], vec![l2, m2], vec![l3, m3]);
+        if let (Some(radar), Some(input)) = (&self.radar, radar_input) {
+            let r = radar.forward(input);
+            on_op("radar_mlp", "radar");
+            let r1 = upsample(r, hw1);
+            on_op("radar_mlp", "upsample");
+            let r2 = self.radar_down[0].forward_profiled(r1.clone(), "radar_down1", on_op);
+            let r3 = self.radar_down[1].forward_profiled(r2.clone(), "radar_down2", on_op);
+            x1.push(r1);
+            x2.push(r2);
+            x3.push(r3);
+        }
+        let (x1, x2, x3) = (Tensor::cat(x1, 1), Tensor::cat(x2, 1), Tensor::cat(x3, 1));
+        on_op("stem_cat", "cat");
+        let b1 = self.block1.forward_profiled(x1, x2, x3, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], on_op);
+        let d2 = self.down2.forward_profiled(b1.clone(), "down2", on_op);
+        let b2 = self.block2.forward_profiled(d2.clone(), d2.clone(), d2, ["block2.b1", "block2.b2", "block2.b4a", "block2.b4b", "block2"], on_op);
+        let d3 = self.down3.forward_profiled(b2.clone(), "down3", on_op);
+        let b3 = self.block3.forward_profiled(d3.clone(), d3.clone(), d3, ["block3.b1", "block3.b2", "block3.b4a", "block3.b4b", "block3"], on_op);
+        let p3 = self.lateral[2].forward(b3);
+        on_op("fpn.lateral3", "conv");
+        let l2 = self.lateral[1].forward(b2.clone());
+        on_op("fpn.lateral2", "conv");
+        let u3 = upsample(p3, [b2.dims()[2], b2.dims()[3]]);
+        on_op("fpn.lateral2", "upsample");
+        let p2 = l2 + u3;
+        on_op("fpn.lateral2", "add");
+        let l1 = self.lateral[0].forward(b1);
+        on_op("fpn.lateral1", "conv");
+        let u2 = upsample(p2, hw1);
+        on_op("fpn.lateral1", "upsample");
+        let p1 = l1 + u2;
+        on_op("fpn.lateral1", "add");
+        let p1 = self.act.forward(p1);
+        on_op("fpn.lateral1", "relu");
+        let h = self.det_hidden.forward_profiled(p1.clone(), "det_hidden", on_op);
+        let det = self.det_out.forward(h);
+        on_op("det_out", "conv");
+        (det, p1)
+    }
+
     /// Trajectory header on rotated ROIs of the backbone features (`extent`: the backbone grid's
     /// metric extent).
     pub fn trajectories(&self, features: Tensor<4>, extent: GridExtent, rois: &[Roi]) -> TrajectoryOutput {
@@ -409,6 +495,28 @@ mod tests {
             let out = net.trajectories(feats, ext, &[Roi { batch: 0, x: 1.0, y: 0.5, yaw: 0.3 }, Roi { batch: 0, x: -2.0, y: 0.0, yaw: 2.0 }]);
             assert_eq!(out.waypoints.dims(), [2, 1, 6, 4]);
             assert_eq!(out.mode_logits.dims(), [2, 1]);
+        }
+    }
+
+    #[test]
+    fn profiled_forward_is_bit_identical_to_forward() {
+        let d = Device::flex();
+        for radar in [0, 2] {
+            let net = tiny(radar).init(&d);
+            let lidar = Tensor::<4>::random([1, 10, 32, 32], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
+            let map = Tensor::<4>::random([1, 3, 32, 32], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
+            let mut slots = crate::model::input::RadarSlots::new(1, radar, 8, 8);
+            if radar > 0 {
+                slots.push(0, 1, 9, &[1.0, 2.0, 3.0, 0.5, -0.5, 0.1, 0.2]);
+            }
+            let rf = slots.into_batch(&d);
+            let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
+            let (det, feats) = net.forward(lidar.clone(), (radar > 0).then_some(&rf), map.clone());
+            let mut ops = Vec::new();
+            let (det_p, feats_p) = net.forward_profiled(lidar, (radar > 0).then_some(&rf), map, &mut |l, o| ops.push((l, o)));
+            assert_eq!(v(det), v(det_p));
+            assert_eq!(v(feats), v(feats_p));
+            assert_eq!(ops.iter().filter(|(_, o)| *o == "conv" || *o == "fuse.conv" || *o == "radar").count(), if radar > 0 { 30 } else { 27 });
         }
     }
 
