@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the system packages the test suite needs (CMake, a C++ compiler, Eigen, pkg-config,
+# Installs the system packages the test suite needs (CMake, a C++ compiler, Eigen, pkg-config, valgrind,
 # Mesa's software Vulkan for the GPU-path tests, Python's venv for the nuScenes devkit check). Idempotent; needs root (apt) only when
 # something is missing.
 set -euo pipefail
@@ -7,6 +7,8 @@ need=()
 command -v cmake >/dev/null || need+=(cmake)
 command -v g++ >/dev/null || need+=(g++)
 command -v pkg-config >/dev/null || need+=(pkg-config)
+# valgrind memcheck over the C ABI tests (scripts/valgrind.sh).
+command -v valgrind >/dev/null || need+=(valgrind)
 [ -f /usr/include/eigen3/Eigen/Geometry ] || need+=(libeigen3-dev)
 [ -e /usr/share/vulkan/icd.d/lvp_icd.x86_64.json ] || [ -e /usr/share/vulkan/icd.d/lvp_icd.json ] || need+=(mesa-vulkan-drivers)
 ldconfig -p 2>/dev/null | grep -q libvulkan.so.1 || need+=(libvulkan1)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs every test: the cargo tests (unit, integration, header-is-current), then installs the
 # library to a prefix with CMake and builds and runs the C/C++ consumers against it — the C ABI
-# tests (one ctest per bad-input case, under AddressSanitizer and UBSan), the header alone as C99
-# and C++17, the demos (shared and static), and a pkg-config build.
+# tests (one ctest per bad-input case, under AddressSanitizer and UBSan, then under valgrind
+# memcheck), a two-minute soak, a 60 s fuzzing smoke run, the header alone as C99 and C++17, the
+# demos (shared and static), and a pkg-config build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -31,6 +32,15 @@ cmake -S tests/c -B "$BUILD/ctest" -DCMAKE_PREFIX_PATH="$PREFIX" -DLIRANET_SANIT
   -DLIRANET_CLI="$ROOT/target/release/liranet" >/dev/null
 cmake --build "$BUILD/ctest" -j2
 ctest --test-dir "$BUILD/ctest" --output-on-failure
+
+echo "== valgrind memcheck over the C ABI tests and the C demo, built without sanitizers (docs/VALGRIND.md)"
+LIRANET_BIN="$ROOT/target/release/liranet" bash scripts/valgrind.sh "$BUILD/valgrind" "$PREFIX"
+
+echo "== soak: two minutes of lidar, five radars and poses through the C ABI from their own threads, a planner at 10 Hz, recording on (docs/SOAK.md)"
+LIRANET_PREFIX="$PREFIX" LIRANET_SOAK_BUILD="$BUILD/soak" bash scripts/soak.sh 2
+
+echo "== fuzzing smoke run: 60 s over every target, instrumented build on stable Rust (docs/FUZZING.md)"
+bash scripts/fuzz.sh
 
 echo "== C and C++ (Eigen) examples against the installed package"
 cmake -S examples_c -B "$BUILD/examples" -DCMAKE_PREFIX_PATH="$PREFIX" >/dev/null

@@ -383,7 +383,9 @@ impl Config {
         let w = count(l.x_max - l.x_min, l.resolution_m);
         let h = count(l.y_max - l.y_min, l.resolution_m);
         let z = count(l.z_max - l.z_min, l.z_resolution_m);
-        if w * h > 16_000_000 {
+        // Checked: an extent of 2^32 cells each way would wrap `w * h` to 0 (found by the
+        // `config` fuzz target).
+        if w.checked_mul(h).is_none_or(|cells| cells > 16_000_000) {
             return Err(bad("lidar.resolution_m", format!("grid of {h}×{w} cells exceeds 16 M cells")));
         }
         if z > 256 {
@@ -546,5 +548,17 @@ mod tests {
         assert!(matches!(&e, Error::ConfigParse(m) if m.contains("bogus")), "{e}");
         let e = Config::from_json(r#"{"preset":"nope"}"#).unwrap_err();
         assert!(matches!(e, Error::ConfigInvalid(_)));
+    }
+
+    #[test]
+    fn huge_grids_are_refused_without_overflow() {
+        // Found by the `config` fuzz target: 2^32 × 2^32 cells made `w * h` wrap to 0 in a
+        // release build, so the grid passed the 16 M-cell limit (and overflowed in a debug one).
+        for (extent, res) in [(4_294_967_296.0, 1.0), (1e17, 0.1), (1e300, 1e-300)] {
+            let mut c = Config::compact();
+            (c.lidar.x_min, c.lidar.x_max, c.lidar.y_min, c.lidar.y_max, c.lidar.resolution_m) = (0.0, extent, 0.0, extent, res);
+            let e = c.validate().unwrap_err();
+            assert!(matches!(&e, Error::ConfigInvalid(m) if m.starts_with("lidar.resolution_m")), "{extent} / {res}: {e}");
+        }
     }
 }

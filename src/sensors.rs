@@ -169,9 +169,17 @@ fn check_bytes(layout: &PointLayout, bytes: &[u8], n: usize, what: &str) -> Resu
     Ok(())
 }
 
+/// Points are held as f32: a field must be finite as an f32, not only as the f64 it was read
+/// as (an f64 field of 1e300 would be held as infinity — found by the `push` fuzz target).
+fn representable(v: f64) -> bool {
+    (v as f32).is_finite()
+}
+
 fn finite(v: f64, what: &str, i: usize, field: &str) -> Result<f64> {
-    if v.is_finite() {
+    if representable(v) {
         Ok(v)
+    } else if v.is_finite() {
+        Err(Error::NonFinite(format!("{what}: point {i} field {field} is {v}, beyond the range of the 32-bit floats points are held in (±{:e})", f32::MAX)))
     } else {
         Err(Error::NonFinite(format!("{what}: point {i} field {field} is {v}")))
     }
@@ -211,7 +219,7 @@ impl LidarSweep {
             let b = i * layout.stride;
             if cfg.lidar.skip_non_finite {
                 let f = [layout.read(bytes, b, 0), layout.read(bytes, b, 1), layout.read(bytes, b, 2), layout.read(bytes, b, 3)];
-                if f.iter().flatten().any(|v| !v.is_finite()) {
+                if f.iter().flatten().any(|v| !representable(*v)) {
                     skipped += 1;
                     continue;
                 }
@@ -417,6 +425,33 @@ mod tests {
         // The last record may end right after its last field: 32 + 20 bytes suffice.
         assert!(LidarSweep::decode(&Config::compact(), 1, &identity(), &bytes[..52], 2, &PointLayout::PCL_XYZI).is_ok());
         assert!(LidarSweep::decode(&Config::compact(), 1, &identity(), &bytes[..51], 2, &PointLayout::PCL_XYZI).is_err());
+    }
+
+    #[test]
+    fn f64_fields_beyond_the_f32_range_are_non_finite() {
+        // Found by the `push` fuzz target: finite f64 fields beyond ±f32::MAX became infinities
+        // in the held f32 points (a radar velocity of 1e300 reached the radar features as inf).
+        let layout = |n: usize| {
+            let mut l = PointLayout { stride: 8 * n, scalar: ScalarType::F64, offsets: [None; 5] };
+            for k in 0..n {
+                l.offsets[k] = Some(8 * k);
+            }
+            l
+        };
+        let rec = |v: &[f64]| v.iter().flat_map(|x| x.to_ne_bytes()).collect::<Vec<u8>>();
+        for big in [1e300, -1e39, f64::MAX] {
+            let e = RadarFrame::decode(&Config::compact(), 1, 0, &identity(), &rec(&[5.0, 1.0, 0.0, 2.0, big]), 1, &layout(5), false).unwrap_err();
+            assert!(matches!(&e, Error::NonFinite(m) if m.contains("radial_velocity") && m.contains("32-bit")), "{e}");
+            let e = LidarSweep::decode(&Config::compact(), 1, &identity(), &rec(&[big, 1.0, 0.0, 2.0]), 1, &layout(4)).unwrap_err();
+            assert!(matches!(&e, Error::NonFinite(m) if m.contains("field x")), "{e}");
+            // With skip_non_finite such a point is skipped like a NaN one.
+            let mut cfg = Config::compact();
+            cfg.lidar.skip_non_finite = true;
+            let s = LidarSweep::decode(&cfg, 1, &identity(), &rec(&[big, 1.0, 0.0, 2.0, 1.0, 2.0, 3.0, 4.0]), 2, &layout(4)).unwrap();
+            assert_eq!((s.points.len(), s.skipped_non_finite), (1, 1));
+        }
+        // The largest f32 itself is fine.
+        assert!(RadarFrame::decode(&Config::compact(), 1, 0, &identity(), &rec(&[5.0, 1.0, 0.0, 2.0, f32::MAX as f64]), 1, &layout(5), false).is_ok());
     }
 
     #[test]

@@ -14,6 +14,13 @@ use super::Tensor;
 /// bilinear, treating pixels outside the raster as 0.
 #[inline]
 fn sample(m: &MapRaster, c: usize, u: f64, v: f64) -> f32 {
+    // Far outside the raster (or NaN, from a degenerate resolution): 0. Clamping to just outside
+    // keeps `u0 + 1` from overflowing isize (found by the `push` fuzz target) and changes no
+    // sample: every pixel such a (u, v) touches is outside the raster.
+    if !(u.is_finite() && v.is_finite()) {
+        return 0.0;
+    }
+    let (u, v) = (u.clamp(-2.0, m.width as f64 + 1.0), v.clamp(-2.0, m.height as f64 + 1.0));
     let (w, h) = (m.width as isize, m.height as isize);
     let (u0, v0) = (u.floor(), v.floor());
     let (fu, fv) = ((u - u0) as f32, (v - v0) as f32);
@@ -125,5 +132,22 @@ mod tests {
         assert_eq!(t.data[2 * 4 + 2], 1.0);
         assert_eq!(t.data[2 * 4 + 3], 0.0);
         assert_eq!(t.data[0], 0.0);
+    }
+
+    #[test]
+    fn far_away_and_nan_coordinates_sample_zero() {
+        // Found by the `push` fuzz target: a raster coordinate beyond isize (a tiny resolution or
+        // a far-away raster) overflowed `u0 + 1`, and a NaN one (1 / a subnormal resolution ×
+        // 0) sampled pixel 0 with NaN weights.
+        let cfg = small_cfg();
+        let m = MapRaster::decode(&cfg, 2, 2, 3, MapDtype::U8, MapLayout::Hwc, &[255; 12], 1.0, &pose_to_col_major(&pose_xy_yaw(0.0, 0.0, 0.0))).unwrap();
+        for (u, v) in [(f64::NAN, 0.5), (0.5, f64::NAN), (1e300, 0.5), (0.5, -1e300), (f64::MAX, f64::MAX), (-f64::MAX, 1.0), (f64::INFINITY, 0.0)] {
+            assert_eq!(sample(&m, 0, u, v), 0.0, "({u}, {v})");
+        }
+        // Just inside and at the borders, unchanged.
+        assert_eq!(sample(&m, 0, 0.0, 0.0), 1.0);
+        assert_eq!(sample(&m, 0, 1.0, 1.0), 1.0);
+        assert_eq!(sample(&m, 0, -1.0, 0.0), 0.0);
+        assert_eq!(sample(&m, 0, -0.5, 0.0), 0.5);
     }
 }

@@ -19,6 +19,9 @@
  *         score >= 0.3 are counted as false positives and printed.
  *   empty the number of detections with score >= 0.1 per run is printed (RESULTS.md reports it)
  *         and must stay below 0.5 per run on average.
+ *
+ * LIRANET_TEST_RUN_EVERY=K (scripts/valgrind.sh, where a run costs ~50x more) runs the model at
+ * every K-th 10 Hz tick only; the whole stream is still pushed, and at least 10 ticks must pass.
  */
 #include "test_common.h"
 
@@ -116,6 +119,8 @@ int main(int argc, char **argv) {
   size_t off = 8, sweeps = 0, runs = 0, found = 0, within = 0, fps = 0, empty_dets = 0;
   int64_t first_lidar = -1;
   double errors[MAX_RUNS];
+  const char *every_env = getenv("LIRANET_TEST_RUN_EVERY");
+  size_t every = every_env && atoi(every_env) > 0 ? (size_t)atoi(every_env) : 1;
   while (off + 152 <= stream_len) {
     unsigned char kind = stream[off];
     uint32_t sensor, n, k;
@@ -159,7 +164,7 @@ int main(int argc, char **argv) {
       if (first_lidar < 0) first_lidar = t;
       /* 10 Hz runs once 0.5 s of lidar history exist (the stream's poses run ahead of each
        * sensor frame, so the ego pose at t is known: the newest pose pushed is at or after t). */
-      if (t - first_lidar < 500000 || sweeps % 2 != 0 || !have_pose || runs >= MAX_RUNS) continue;
+      if (t - first_lidar < 500000 || sweeps % (2 * every) != 0 || !have_pose || runs >= MAX_RUNS) continue;
       liranet_result *res = NULL;
       CHECK_STATUS(liranet_run(ctx, t, &res), LIRANET_STATUS_OK);
       size_t n_obj = liranet_result_num_objects(res);
@@ -214,7 +219,7 @@ int main(int argc, char **argv) {
   liranet_context_destroy(ctx);
   free(map);
   free(stream);
-  CHECK(runs >= 10);
+  CHECK(runs * every >= 10);
   if (!with_car) {
     double per_run = (double)empty_dets / (double)runs;
     printf("empty road: %zu runs, %.2f detections with score >= 0.1 per run\n", runs, per_run);

@@ -126,6 +126,13 @@ static size_t runs_with_objects;
 
 static int64_t min64(int64_t a, int64_t b) { return a < b ? a : b; }
 
+/* LIRANET_TEST_RUN_EVERY=K (scripts/valgrind.sh, where a run costs ~50x more): the planner runs
+ * at every K-th 10 Hz tick only; every frame is still pushed and recorded. */
+static size_t run_every(void) {
+  const char *e = getenv("LIRANET_TEST_RUN_EVERY");
+  return e && atoi(e) > 0 ? (size_t)atoi(e) : 1;
+}
+
 static void *pose_thread(void *arg) {
   (void)arg;
   for (size_t i = 0; i < n_events; ++i) {
@@ -191,7 +198,7 @@ static int load_events(scene_file *sc, double seconds) {
       static int64_t first_lidar = INT64_MIN;
       if (first_lidar == INT64_MIN) first_lidar = e.t;
       /* 10 Hz runs once 0.5 s of lidar history exist. */
-      if (e.t - first_lidar >= 500000 && ++sweeps % 2 == 0 && n_runs < MAX_RUNS) run_times[n_runs++] = e.t;
+      if (e.t - first_lidar >= 500000 && ++sweeps % (2 * run_every()) == 0 && n_runs < MAX_RUNS) run_times[n_runs++] = e.t;
     }
   }
   CHECK(r >= 0);
@@ -202,7 +209,7 @@ static int test_replay(const char *scene, const char *weights, const char *cli, 
   scene_file sc;
   CHECK(scene_open(&sc, scene) == 0);
   CHECK(load_events(&sc, 1e9) == 0);
-  CHECK(n_runs >= 10);
+  CHECK(n_runs * run_every() >= 10);
   CHECK_STATUS(liranet_context_create(NULL, weights, &g_ctx), LIRANET_STATUS_OK);
   char rec[4096], bin[4096], json[4096], cmd[16384];
   snprintf(rec, sizeof rec, "%s/replay.lrec", scratch);
@@ -284,7 +291,7 @@ static int test_truncated(const char *scene, const char *weights, const char *cl
       liranet_result_destroy(res);
     }
   }
-  CHECK(r >= 3);
+  CHECK(r * run_every() >= 3);
   CHECK_STATUS(liranet_context_destroy(ctx), LIRANET_STATUS_OK); /* stops the recording */
   scene_close(&sc);
 

@@ -476,3 +476,35 @@ fn sensor_frames_are_pushed_in_time_order_after_their_pose() {
     }
     assert!(radar > 100, "{radar} radar frames");
 }
+
+#[test]
+fn scene_reader_refuses_huge_counts_without_overflow() {
+    // Found by the `scene` fuzz target (fuzz/artifacts/scene/): a stream record's point count n
+    // and floats per point k are u32s, and n·k·4 overflowed (a panic in a debug build; in a
+    // release build it wrapped to 0, passed the length check and the read ran off the end).
+    // The same for the map's width·height·3.
+    let meta = br#"{"format_version": 1, "seed": 1, "seconds": 1.0}"#;
+    let mut map = b"LRNMAP01".to_vec();
+    map.extend_from_slice(&1u32.to_le_bytes());
+    map.extend_from_slice(&1u32.to_le_bytes());
+    map.extend_from_slice(&3u32.to_le_bytes());
+    map.extend_from_slice(&[0u8; 8 + 128]);
+    map.extend_from_slice(&[1, 2, 3]);
+    let labels = b"[]";
+    let record = |n: u32, k: u32| {
+        let mut s = b"LRNSTRM1".to_vec();
+        s.extend_from_slice(&[2, 0, 0, 0]);
+        s.extend_from_slice(&[0u8; 4 + 8 + 128]);
+        s.extend_from_slice(&n.to_le_bytes());
+        s.extend_from_slice(&k.to_le_bytes());
+        s
+    };
+    let ok = Scene::from_bytes(meta, &map, &record(0, 4), labels).expect("an empty sweep reads");
+    assert_eq!(ok.events.len(), 1);
+    for (n, k) in [(1u32 << 31, 1u32 << 31), (u32::MAX, u32::MAX), (1 << 30, 4), (3, 4)] {
+        assert!(Scene::from_bytes(meta, &map, &record(n, k), labels).is_err(), "n {n} k {k}");
+    }
+    let mut big = map.clone();
+    big[8..16].copy_from_slice(&[0xFF; 8]);
+    assert!(Scene::from_bytes(meta, &big, &record(0, 4), labels).is_err());
+}

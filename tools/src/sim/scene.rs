@@ -415,12 +415,25 @@ impl Scene {
 
     /// Reads a scene written by [`Scene::write`].
     pub fn read(dir: &Path) -> std::io::Result<Scene> {
+        let scene_json = std::fs::read(dir.join("scene.json"))?;
+        let map_bin = std::fs::read(dir.join("map.bin"))?;
+        let mut stream_bin = Vec::new();
+        std::fs::File::open(dir.join("stream.bin"))?.read_to_end(&mut stream_bin)?;
+        let labels_json = std::fs::read(dir.join("labels.json"))?;
+        Self::from_bytes(&scene_json, &map_bin, &stream_bin, &labels_json)
+    }
+
+    /// Parses a scene from the contents of its four files (`scene.json`, `map.bin`,
+    /// `stream.bin`, `labels.json`; see [`Scene::read`]). Malformed contents give an
+    /// `InvalidData` error, never a panic (the `scene` fuzz target checks this).
+    pub fn from_bytes(scene_json: &[u8], map_bin: &[u8], stream_bin: &[u8], labels_json: &[u8]) -> std::io::Result<Scene> {
         let bad = |m: &str| std::io::Error::new(std::io::ErrorKind::InvalidData, m.to_string());
-        let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("scene.json"))?).map_err(|e| bad(&e.to_string()))?;
+        let text = |b: &[u8], f: &str| std::str::from_utf8(b).map(str::to_owned).map_err(|e| bad(&format!("{f}: not UTF-8 ({e})")));
+        let meta: serde_json::Value = serde_json::from_str(&text(scene_json, "scene.json")?).map_err(|e| bad(&e.to_string()))?;
         if meta["format_version"].as_u64() != Some(FORMAT_VERSION as u64) {
             return Err(bad(&format!("unsupported scene format version {}", meta["format_version"])));
         }
-        let m = std::fs::read(dir.join("map.bin"))?;
+        let m = map_bin;
         if m.len() < 8 + 12 + 8 + 128 || &m[..8] != b"LRNMAP01" {
             return Err(bad("map.bin: bad magic"));
         }
@@ -433,11 +446,11 @@ impl Scene {
             *v = f64at(&m, 28 + 8 * k);
         }
         let data = m[156..].to_vec();
-        if data.len() != w * h * 3 {
+        // Checked: width and height are any u32 (w·h·3 overflows usize for large ones).
+        if w.checked_mul(h).and_then(|p| p.checked_mul(3)) != Some(data.len()) {
             return Err(bad("map.bin: size mismatch"));
         }
-        let mut s = Vec::new();
-        std::fs::File::open(dir.join("stream.bin"))?.read_to_end(&mut s)?;
+        let s = stream_bin;
         if s.len() < 8 || &s[..8] != b"LRNSTRM1" {
             return Err(bad("stream.bin: bad magic"));
         }
@@ -457,11 +470,12 @@ impl Scene {
             let n = u32at(&s, o + 144) as usize;
             let k = u32at(&s, o + 148) as usize;
             o += 152;
-            if o + n * k * 4 > s.len() {
+            // Checked: n and k are any u32 (n·k·4 overflows usize for large ones).
+            let Some(bytes) = n.checked_mul(k).and_then(|v| v.checked_mul(4)).filter(|b| *b <= s.len() - o) else {
                 return Err(bad("stream.bin: truncated points"));
-            }
-            let fl: Vec<f32> = (0..n * k).map(|i| f32::from_le_bytes(s[o + 4 * i..o + 4 * i + 4].try_into().unwrap())).collect();
-            o += n * k * 4;
+            };
+            let fl: Vec<f32> = s[o..o + bytes].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
+            o += bytes;
             events.push(match (kind, k) {
                 (1, 0) => Event::Pose { t, pose: mat },
                 (2, 4) => Event::Lidar { t, extrinsic: mat, points: fl.chunks(4).map(|c| [c[0], c[1], c[2], c[3]]).collect() },
@@ -469,7 +483,7 @@ impl Scene {
                 _ => return Err(bad(&format!("stream.bin: unknown record kind {kind} with {k} floats"))),
             });
         }
-        let labels: Vec<FrameLabels> = serde_json::from_str(&std::fs::read_to_string(dir.join("labels.json"))?).map_err(|e| bad(&e.to_string()))?;
+        let labels: Vec<FrameLabels> = serde_json::from_str(&text(labels_json, "labels.json")?).map_err(|e| bad(&e.to_string()))?;
         Ok(Scene {
             seed: meta["seed"].as_u64().unwrap_or(0),
             seconds: meta["seconds"].as_f64().unwrap_or(0.0),

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Soak (issue 11, point 7): builds tests/c/soak.c against the installed liranet and streams
+# MINUTES (default 60) of sensor data through the C ABI in real time — lidar 20 Hz, five radars at
+# ~13 Hz, poses 100 Hz, one thread each, a map tile every 5 s — while a planner thread runs the
+# shipped model at 10 Hz (docs/SOAK.md).
+#
+#   scripts/soak.sh [MINUTES]
+#
+# Fails (exit 1) when resident memory grows by >= 1 % after the first minute (tests/c/soak.c says
+# how it is sampled), on any error, or — for runs of 30 minutes or more — when the p50 or p99 of
+# liranet_run's wall time in the last 10 minutes differs by more than 5 % from the first 10.
+# Shorter runs (the two-minute version of the test command) report latency without gating it: a
+# 24 s window on a shared CI machine measures the machine's other load more than the library
+# (docs/SOAK.md). LIRANET_SOAK_LATENCY_GATE (a percentage, or "off") overrides either default.
+#
+# When the installed header declares liranet_context_start_recording, the soak records all the
+# time, rotating the file every 5 minutes of stream time (every minute in runs under 10 minutes;
+# the previous file deleted) in LIRANET_SOAK_RECORD_DIR.
+#
+# Environment: LIRANET_PREFIX (the installed package, default build/prefix, where scripts/test.sh
+# installs it), LIRANET_SOAK_BUILD (build folder and logs, default build/soak),
+# LIRANET_SOAK_RECORD_DIR (default $LIRANET_SOAK_BUILD/recordings), LIRANET_MODEL (default
+# models/liranet-compact.safetensors), LIRANET_CONFIG (config JSON, default: the library's default).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+MINUTES=${1:-60}
+PREFIX=${LIRANET_PREFIX:-$ROOT/build/prefix}
+BUILD=${LIRANET_SOAK_BUILD:-$ROOT/build/soak}
+RECORD_DIR=${LIRANET_SOAK_RECORD_DIR:-$BUILD/recordings}
+MODEL=${LIRANET_MODEL:-$ROOT/models/liranet-compact.safetensors}
+HEADER=$PREFIX/include/liranet.h
+[ -f "$HEADER" ] || { echo "no installed liranet at $PREFIX (set LIRANET_PREFIX)" >&2; exit 2; }
+if [ -n "${LIRANET_SOAK_LATENCY_GATE:-}" ]; then
+  GATE=$LIRANET_SOAK_LATENCY_GATE
+elif python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) >= 30 else 1)" "$MINUTES"; then
+  GATE=5
+else
+  GATE=off
+fi
+RECORDING=OFF
+if grep -q liranet_context_start_recording "$HEADER"; then
+  RECORDING=ON
+fi
+
+cmake -S tests/c -B "$BUILD/cmake" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release -DLIRANET_SANITIZE=OFF \
+  -DLIRANET_SOAK_RECORDING=$RECORDING >/dev/null
+cmake --build "$BUILD/cmake" --target soak >/dev/null
+ARGS=(--model "$MODEL" --minutes "$MINUTES" --latency-gate "$GATE" --csv "$BUILD/soak-${MINUTES}min")
+[ -n "${LIRANET_CONFIG:-}" ] && ARGS+=(--config "$LIRANET_CONFIG")
+if [ "$RECORDING" = ON ]; then
+  rm -rf "$RECORD_DIR"
+  mkdir -p "$RECORD_DIR"
+  ARGS+=(--record-dir "$RECORD_DIR")
+  # Runs under 10 minutes rotate every minute, so that the short version exercises the rotation.
+  python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 10 else 1)" "$MINUTES" && ARGS+=(--rotate-every 60)
+else
+  echo "soak.sh: the installed header has no liranet_context_start_recording: soak without a recording"
+fi
+echo "soak.sh: $MINUTES min, latency gate $GATE, recording $RECORDING, log $BUILD/soak-${MINUTES}min.log"
+set +e
+"$BUILD/cmake/soak" "${ARGS[@]}" 2>&1 | tee "$BUILD/soak-${MINUTES}min.log"
+rc=${PIPESTATUS[0]}
+set -e
+[ "$RECORDING" = ON ] && rm -rf "$RECORD_DIR"
+exit "$rc"
