@@ -35,7 +35,7 @@ BIN=$CARGO_TARGET_DIR/release
 if [ "${LIRANET_FUZZ_NO_BUILD:-0}" != 1 ]; then
   echo "== building the instrumented fuzz targets into $CARGO_TARGET_DIR"
   start=$(date +%s)
-  (cd fuzz && RUSTC_WRAPPER="$ROOT/scripts/fuzz-rustc-wrapper.sh" cargo build --offline --release --bins)
+  (cd fuzz && RUSTC_WRAPPER="$ROOT/scripts/fuzz-rustc-wrapper.sh" cargo build --locked --release --bins)
   echo "   built in $(( $(date +%s) - start )) s"
 fi
 

@@ -15,7 +15,7 @@
 #
 # When the installed header declares liranet_context_start_recording, the soak records all the
 # time, rotating the file every 5 minutes of stream time (every minute in runs under 10 minutes;
-# the previous file deleted) in LIRANET_SOAK_RECORD_DIR.
+# the previous file deleted) in LIRANET_SOAK_RECORD_DIR; LIRANET_SOAK_RECORDING=0 leaves it off.
 #
 # Environment: LIRANET_PREFIX (the installed package, default build/prefix, where scripts/test.sh
 # installs it), LIRANET_SOAK_BUILD (build folder and logs, default build/soak),
@@ -39,7 +39,7 @@ else
   GATE=off
 fi
 RECORDING=OFF
-if grep -q liranet_context_start_recording "$HEADER"; then
+if [ "${LIRANET_SOAK_RECORDING:-1}" != 0 ] && grep -q liranet_context_start_recording "$HEADER"; then
   RECORDING=ON
 fi
 
@@ -55,7 +55,7 @@ if [ "$RECORDING" = ON ]; then
   # Runs under 10 minutes rotate every minute, so that the short version exercises the rotation.
   python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 10 else 1)" "$MINUTES" && ARGS+=(--rotate-every 60)
 else
-  echo "soak.sh: the installed header has no liranet_context_start_recording: soak without a recording"
+  echo "soak.sh: no recording (LIRANET_SOAK_RECORDING=0, or the installed header has no liranet_context_start_recording)"
 fi
 echo "soak.sh: $MINUTES min, latency gate $GATE, recording $RECORDING, log $BUILD/soak-${MINUTES}min.log"
 set +e

@@ -42,6 +42,22 @@ pub struct Args {
     /// Training device: cpu (flex, deterministic given the seed), gpu (wgpu) or auto.
     #[arg(long, default_value = "cpu")]
     device: String,
+    /// Data-parallel workers, one per device, comma-separated: cpu, gpu, gpu:N, igpu:N,
+    /// vgpu:N, swgpu (e.g. `gpu:0,gpu:1`). --batch is the global batch, split between them;
+    /// gradients are all-reduced by burn's distributed engine, which in burn 0.22.1 runs on
+    /// CUDA only (docs/DISTRIBUTED.md). One device: the same as --device.
+    #[arg(long, conflicts_with = "device")]
+    devices: Option<String>,
+    /// Machines taking part (several nodes): burn 0.22.1 has no collectives across processes,
+    /// so only 1 is accepted (docs/DISTRIBUTED.md).
+    #[arg(long, default_value_t = 1)]
+    nodes: usize,
+    /// This machine's rank among --nodes.
+    #[arg(long, default_value_t = 0)]
+    node_rank: usize,
+    /// The rank-0 machine's address (host:port) for several nodes.
+    #[arg(long)]
+    coordinator: Option<String>,
     /// Trajectory formulation: single, mtp or multipath.
     #[arg(long, value_enum, default_value = "single")]
     trajectory: Formulation,
@@ -89,12 +105,25 @@ pub struct Args {
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out, nuscenes, ns } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out, nuscenes, ns } = args;
     let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
     if radar_off {
         cfg.radar.enabled = false;
+    }
+    if nodes != 1 || node_rank != 0 || coordinator.is_some() {
+        fail(format!(
+            "--nodes {nodes} --node-rank {node_rank}{}: burn 0.22.1 has no collectives across processes (its sync server is in-process, NCCL's id is process-local and burn-remote panics on cross-peer all-reduce); train on one machine with --devices (docs/DISTRIBUTED.md)",
+            coordinator.as_deref().map(|c| format!(" --coordinator {c}")).unwrap_or_default()
+        ));
+    }
+    use liranet_tools::train::distributed::{init_devices, parse_devices};
+    // One device: the ordinary single-device loop on it; two or more: data-parallel.
+    let specs = devices.as_deref().map(parse_devices).transpose().unwrap_or_else(|e| fail(e)).unwrap_or_default();
+    let workers = init_devices(&specs).unwrap_or_else(|e| fail(e));
+    if workers.len() > batch {
+        fail(format!("--batch {batch} is the global batch: it must give each of the {} workers a sample", workers.len()));
     }
     let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
     if steps == 0 || batch == 0 || every == 0 || !(lr.is_finite() && lr > 0.0) {
@@ -117,7 +146,7 @@ pub fn run(args: Args) {
         ..TrainSettings::default()
     };
     let network = if legacy_shape { liranet_tools::train::run::NetworkShape::legacy() } else { Default::default() };
-    let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share };
+    let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share, world_size: workers.len().max(1) };
     std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
     let source = nuscenes.map(|root| liranet_tools::data::nuscenes::replay::Source { root, version, split, skip_bad, radar_compensated, radar_devkit_filters });
     let recipe_text = match &source {
@@ -155,9 +184,9 @@ pub fn run(args: Args) {
                 if pb.is_hidden() { eprintln!("{m}") } else { pb.println(m) }
                 last_step.set(std::time::Instant::now());
             };
-            liranet_tools::train::run::train_nuscenes(&recipe, src, &out, &mut progress, &mut message)
+            liranet_tools::train::run::train_on(&recipe, Some(src), &workers, &out, &mut progress, &mut message)
         }
-        None => liranet_tools::train::run::train(&recipe, &out, &mut progress, &mut |m| pb.println(m)),
+        None => liranet_tools::train::run::train_on(&recipe, None, &workers, &out, &mut progress, &mut |m| pb.println(m)),
     };
     pb.finish();
     if source.is_some() && !step_times.is_empty() {

@@ -3,6 +3,7 @@
 
 pub mod ablation;
 pub mod anchors;
+pub mod distributed;
 pub mod losses;
 pub mod run;
 pub mod store;

@@ -13,11 +13,13 @@ use liranet::Config as RuntimeConfig;
 use liranet::model::network::{LiRaNetConfig, TrajectoryFormulation};
 use liranet::model::weights;
 
-use super::store::{CompactSample, expand_mirrored, mirror_targets};
+use liranet::model::network::LiRaNet;
+
+use super::distributed::global_batch;
+use super::store::{CompactSample, expand_mirrored};
 use super::targets::frame_targets;
-use super::trainer::{LossParts, TrainSettings, det_grid, optimizer, step_on};
+use super::trainer::{LossParts, TrainSettings, det_grid, optimizer, step_placed};
 use crate::sim::dataset::samples;
-use crate::sim::rng::Rng;
 use crate::sim::scene::{Scene, SceneConfig};
 
 /// A training run.
@@ -61,6 +63,11 @@ pub struct Recipe {
     /// recipes: none); see [`super::store::expand_mirrored`].
     #[serde(default)]
     pub mirror_share: f64,
+    /// Data-parallel workers (absent in older recipes: one); `batch` is the global batch, split
+    /// between them ([`super::distributed`]). A run resumes with another worker count: the
+    /// global batches do not depend on it.
+    #[serde(default = "one")]
+    pub world_size: usize,
 }
 
 /// The network widths a recipe chooses (the rest follows from the runtime config).
@@ -132,6 +139,18 @@ struct State {
     /// (step, cls, reg, traj, total) every 10 steps.
     losses: Vec<(usize, f32, f32, f32, f32)>,
     recipe: Recipe,
+    /// (first step, worker count) of each stretch of the run (absent in older states).
+    #[serde(default)]
+    workers: Vec<(usize, usize)>,
+}
+
+/// The recipe as a resume compares it: the worker count may change between stretches.
+fn resumable(r: &Recipe) -> serde_json::Value {
+    let mut v = serde_json::to_value(r).unwrap();
+    if let Some(o) = v.as_object_mut() {
+        o.remove("world_size");
+    }
+    v
 }
 
 /// Learning rate at `step` of `steps`.
@@ -155,7 +174,14 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// Runs (or resumes) a recipe into `out`; `progress(step, losses)` after each step and
 /// `message` for phases. Writes `out/model.safetensors` at the end.
 pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
-    train_from(recipe, None, out, progress, message)
+    train_from(recipe, None, &[], out, progress, message)
+}
+
+/// As [`train`] (simulated scenes, or a nuScenes-format `source`), data-parallel over `devices`
+/// (burn devices, not autodiff; one worker each, `recipe.world_size` of them) when there are
+/// two or more, on the recipe config's device when there are none.
+pub fn train_on(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::Source>, devices: &[Device], out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
+    train_from(recipe, source, devices, out, progress, message)
 }
 
 /// As [`train`], on the keyframes of a nuScenes-format dataset instead of simulated scenes (the
@@ -164,10 +190,10 @@ pub fn train(recipe: &Recipe, out: &Path, progress: &mut dyn FnMut(usize, &LossP
 /// keyframe becomes a training sample. The source is kept in `out/nuscenes.json`; resuming
 /// with another source is refused.
 pub fn train_nuscenes(recipe: &Recipe, source: &crate::data::nuscenes::replay::Source, out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
-    train_from(recipe, Some(source), out, progress, message)
+    train_from(recipe, Some(source), &[], out, progress, message)
 }
 
-fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::Source>, out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
+fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::Source>, devices: &[Device], out: &Path, progress: &mut dyn FnMut(usize, &LossParts), message: &mut dyn FnMut(&str)) -> Result<PathBuf, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     if let Some(src) = source {
         let path = out.join("nuscenes.json");
@@ -185,8 +211,18 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
     let ckpt = out.join("checkpoint.safetensors");
     let state_path = out.join("state.json");
     let cfg = &recipe.config;
-    // The config's device: flex on the CPU (deterministic given the seed), or wgpu.
-    let device = liranet::model::device::device_for(cfg.device).map_err(|e| e.to_string())?.autodiff();
+    if recipe.world_size != devices.len().max(1) {
+        return Err(format!("the recipe names {} worker(s) but {} device(s) were given", recipe.world_size, devices.len().max(1)));
+    }
+    // burn's sync server for the data-parallel workers, first: a backend without collectives is
+    // refused before any data is prepared.
+    let context = if devices.len() >= 2 { Some(super::distributed::start(devices)?) } else { None };
+    // The config's device (flex on the CPU, deterministic given the seed, or wgpu), or the
+    // first data-parallel device (rank 0's).
+    let device = match devices.first() {
+        Some(d) => d.clone().autodiff(),
+        None => liranet::model::device::device_for(cfg.device).map_err(|e| e.to_string())?.autodiff(),
+    };
     device.seed(recipe.seed);
     if (recipe.trajectory == TrajectoryFormulation::Single) != (recipe.modes == 1) || recipe.modes == 0 {
         return Err(format!("{:?} with {} modes: single takes exactly one mode, MTP and MultiPath more", recipe.trajectory, recipe.modes));
@@ -195,14 +231,24 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
     let resuming = ckpt.exists() && state_path.exists();
     let (mut net, mut state) = if resuming {
         let st: State = serde_json::from_str(&std::fs::read_to_string(&state_path).map_err(|e| e.to_string())?).map_err(|e| format!("state.json: {e}"))?;
-        if serde_json::to_value(&st.recipe).unwrap() != serde_json::to_value(recipe).unwrap() {
+        let mut st: State = st;
+        if resumable(&st.recipe) != resumable(recipe) {
             return Err(format!("{} holds a run of another recipe; use a new --out", out.display()));
         }
         let (net, _) = weights::load(&ckpt, cfg, &device).map_err(|e| e.to_string())?;
-        message(&format!("resuming at step {}", st.step));
+        if st.workers.is_empty() {
+            st.workers.push((0, st.recipe.world_size));
+        }
+        if st.recipe.world_size != recipe.world_size {
+            message(&format!("resuming at step {} with {} worker(s) instead of {}", st.step, recipe.world_size, st.recipe.world_size));
+            st.workers.push((st.step, recipe.world_size));
+            st.recipe.world_size = recipe.world_size;
+        } else {
+            message(&format!("resuming at step {}", st.step));
+        }
         (net, st)
     } else {
-        (ncfg.init(&device), State { step: 0, losses: Vec::new(), recipe: recipe.clone() })
+        (ncfg.init(&device), State { step: 0, losses: Vec::new(), recipe: recipe.clone(), workers: vec![(0, recipe.world_size)] })
     };
     if recipe.mirror_share > 0.0 && (cfg.lidar.y_min + cfg.lidar.y_max).abs() > 1e-9 {
         return Err(format!("mirroring needs a grid symmetric about y = 0 (y from {} to {})", cfg.lidar.y_min, cfg.lidar.y_max));
@@ -242,35 +288,42 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
         }
         message(&format!("{} MultiPath anchors from k-means over the training futures", recipe.modes));
     }
-    let mut optim = optimizer();
     let settings = TrainSettings { lr: recipe.lr, ..recipe.settings };
-    while state.step < recipe.steps {
-        let mut rng = Rng::new(recipe.seed, 0x7EA1_0000 + state.step as u64);
-        let pick: Vec<&CompactSample> = (0..recipe.batch).map(|_| &data[rng.below(data.len())]).collect();
-        let mut jitter = Rng::new(recipe.seed, 0x5017_0000 + state.step as u64);
-        let mirror: Vec<bool> = pick.iter().map(|_| recipe.mirror_share > 0.0 && jitter.chance(recipe.mirror_share)).collect();
-        let targets: Vec<_> = pick
-            .iter()
-            .zip(&mirror)
-            .map(|(s, &m)| {
-                let t = frame_targets(&s.labels, &grid);
-                if m { mirror_targets(&t, &grid) } else { t }
-            })
-            .collect();
-        let inputs = expand_mirrored(&pick, &mirror, &device);
-        let lr = lr_at(recipe.lr, state.step, recipe.steps);
-        let (n, parts) = step_on(net, &mut optim, cfg, inputs, &targets, &settings, lr, &mut jitter, &device);
-        net = n;
-        if state.step % 10 == 0 {
-            state.losses.push((state.step, parts.cls, parts.reg, parts.traj, parts.total));
+    let checkpoint_at = |step: usize| step % recipe.checkpoint_every.max(1) == 0 || step == recipe.steps;
+    // After a step (rank 0's network when it is to be checkpointed): losses, progress, checkpoint.
+    let mut after = |step: usize, parts: &LossParts, rank0: Option<&LiRaNet>, state: &mut State| -> Result<(), String> {
+        if (step - 1) % 10 == 0 {
+            state.losses.push((step - 1, parts.cls, parts.reg, parts.traj, parts.total));
         }
-        state.step += 1;
-        progress(state.step, &parts);
-        if state.step % recipe.checkpoint_every.max(1) == 0 || state.step == recipe.steps {
+        state.step = step;
+        progress(step, parts);
+        if let Some(net) = rank0 {
             let tmp = out.join("checkpoint.tmp.safetensors");
-            weights::save(&net, &ncfg, cfg, &tmp).map_err(|e| e.to_string())?;
+            weights::save(net, &ncfg, cfg, &tmp).map_err(|e| e.to_string())?;
             std::fs::rename(&tmp, &ckpt).map_err(|e| e.to_string())?;
-            write_atomic(&state_path, serde_json::to_string_pretty(&state).unwrap().as_bytes()).map_err(|e| e.to_string())?;
+            write_atomic(&state_path, serde_json::to_string_pretty(&*state).unwrap().as_bytes()).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    };
+    if let Some(context) = &context {
+        // Data-parallel: one worker per device over burn's collectives; the same global batches.
+        use super::distributed::{Run, train_data_parallel};
+        message(&format!("data-parallel over {} devices, global batch {} ({} per worker)", devices.len(), recipe.batch, recipe.batch / devices.len()));
+        let lr = |s: usize| lr_at(recipe.lr, s, recipe.steps);
+        let run = Run { cfg, settings, grid, batch: recipe.batch, seed: recipe.seed, mirror_share: recipe.mirror_share, steps: state.step..recipe.steps, lr_at: &lr, checkpoint_at: &checkpoint_at };
+        let store = std::sync::Arc::new(data);
+        net = train_data_parallel(net, store, devices, context, &run, &mut |s, p, n| after(s, p, n, &mut state))?;
+    } else {
+        let mut optim = optimizer();
+        while state.step < recipe.steps {
+            let g = global_batch(&data, &grid, recipe.batch, recipe.seed, state.step, recipe.mirror_share, &settings);
+            let pick: Vec<&CompactSample> = g.picks.iter().map(|&i| &data[i]).collect();
+            let inputs = expand_mirrored(&pick, &g.mirror, &device);
+            let lr = lr_at(recipe.lr, state.step, recipe.steps);
+            let (n, parts) = step_placed(net, &mut optim, cfg, inputs, &g.targets, g.placed, g.norm, &settings, lr, &device);
+            net = n;
+            let step = state.step + 1;
+            after(step, &parts, checkpoint_at(step).then_some(&net), &mut state)?;
         }
     }
     let model = out.join("model.safetensors");
@@ -294,7 +347,7 @@ mod tests {
     fn an_interrupted_run_resumes_to_the_same_step_count() {
         let mut cfg = RuntimeConfig::compact();
         (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Multipath, modes: 3, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5 };
+        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Multipath, modes: 3, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1 };
         let dir = std::env::temp_dir().join(format!("liranet-train-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         // "Interrupt" after 2 steps by running a 2-step copy of the recipe's state, then resume.
@@ -317,6 +370,41 @@ mod tests {
         assert_eq!((ncfg.modes, ncfg.formulation()), (3, TrajectoryFormulation::Multipath));
         let a = net.anchors().unwrap().into_data().try_to_vec::<f32>().unwrap();
         assert!(a.iter().any(|v| v.abs() > 0.1), "anchors set");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_run_checkpointed_by_two_workers_resumes_on_one_and_records_both() {
+        let mut cfg = RuntimeConfig::compact();
+        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
+        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 2, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1 };
+        let dir = std::env::temp_dir().join(format!("liranet-train-world-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        // A recipe naming two workers without their devices is refused before anything runs.
+        let two = Recipe { world_size: 2, ..recipe.clone() };
+        let e = train(&two, &dir, &mut |_, _| {}, &mut |_| {}).unwrap_err();
+        assert!(e.contains("2 worker(s) but 1 device(s)"), "{e}");
+        // Two steps, then make the checkpoint look like two workers' (what rank 0 writes).
+        let short = Recipe { steps: 2, ..recipe.clone() };
+        train(&short, &dir, &mut |_, _| {}, &mut |_| {}).unwrap();
+        let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
+        assert_eq!(st["workers"], serde_json::json!([[0, 1]]));
+        st["recipe"]["steps"] = 4.into();
+        st["recipe"]["world_size"] = 2.into();
+        st["workers"] = serde_json::json!([[0, 2]]);
+        std::fs::write(dir.join("state.json"), serde_json::to_string(&st).unwrap()).unwrap();
+        // Resumed by one worker: the same run (the global batches do not depend on the count).
+        let mut said = Vec::new();
+        let mut steps = Vec::new();
+        train(&recipe, &dir, &mut |s, _| steps.push(s), &mut |m| said.push(m.to_string())).unwrap();
+        assert_eq!(steps, vec![3, 4]);
+        assert!(said.iter().any(|m| m.contains("with 1 worker(s) instead of 2")), "{said:?}");
+        let st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
+        assert_eq!(st["workers"], serde_json::json!([[0, 2], [2, 1]]));
+        assert_eq!(st["recipe"]["world_size"], 1);
+        // Another recipe (not just another worker count) is still refused.
+        let other = Recipe { lr: 2e-3, ..recipe.clone() };
+        assert!(train(&other, &dir, &mut |_, _| {}, &mut |_| {}).unwrap_err().contains("another recipe"));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -164,13 +164,30 @@ pub fn loss(net: &LiRaNet, cfg: &RuntimeConfig, samples: &[&Sample], settings: &
 
 /// Loss of `net` on a prepared batch and its targets; `rng` draws the ROI perturbations.
 pub fn loss_on(net: &LiRaNet, cfg: &RuntimeConfig, inputs: ModelInputs, targets: &[FrameTargets], settings: &TrainSettings, rng: &mut Rng, device: &Device) -> (Tensor<1>, LossParts) {
+    let placed = training_rois(targets, settings.roi_jitter.as_ref(), rng);
+    loss_placed(net, cfg, inputs, targets, placed, positives(targets).max(1) as f32, settings, device)
+}
+
+/// The number of positives (training targets) of a batch.
+pub fn positives(targets: &[FrameTargets]) -> usize {
+    targets.iter().map(|t| t.objects.len()).sum()
+}
+
+/// Loss of `net` on a prepared batch whose training ROIs are already placed (`placed`, one per
+/// target in batch order, as [`training_rois`] makes them), every part divided by `norm`.
+/// With `norm` the batch's own positive count this is [`loss_on`]; a data-parallel worker on a
+/// shard of a global batch passes the global batch's count, so that the shards' losses — and
+/// their gradients, which burn's all-reduce sums — add up to the global batch's
+/// (see [`super::distributed`]).
+#[allow(clippy::too_many_arguments)]
+pub fn loss_placed(net: &LiRaNet, cfg: &RuntimeConfig, inputs: ModelInputs, targets: &[FrameTargets], placed: Vec<(Roi, Vec<Option<[f32; 2]>>)>, norm: f32, settings: &TrainSettings, device: &Device) -> (Tensor<1>, LossParts) {
     let (det, feats) = net.forward(inputs.lidar, inputs.radar.as_ref(), inputs.map);
     let [b, _, h, w] = det.dims();
     let cls_t: Vec<f32> = targets.iter().flat_map(|t| t.cls.iter().copied()).collect();
     let cls_t = Tensor::<3>::from_data(TensorData::new(cls_t, [b, h, w]), device);
     let logits = det.clone().slice([0..b, 0..1, 0..h, 0..w]).reshape([b, h, w]);
-    let npos: usize = targets.iter().map(|t| t.objects.len()).sum();
-    let norm = npos.max(1) as f32;
+    let npos = positives(targets);
+    assert_eq!(placed.len(), npos, "one placed ROI per target");
     let l_cls = focal_loss(logits, cls_t, 0.25, 2.0).div_scalar(norm);
     let mut total = l_cls.clone();
     let mut parts = LossParts { cls: l_cls.clone().into_scalar::<f32>(), ..Default::default() };
@@ -183,7 +200,6 @@ pub fn loss_on(net: &LiRaNet, cfg: &RuntimeConfig, inputs: ModelInputs, targets:
         let reg_t = Tensor::<2>::from_data(TensorData::new(reg_t, [npos, 6]), device);
         let l_reg = smooth_l1(reg, reg_t, 1.0).div_scalar(norm);
         // Trajectories on ROIs placed like detections, futures in each ROI's frame.
-        let placed = training_rois(targets, settings.roi_jitter.as_ref(), rng);
         let rois: Vec<Roi> = placed.iter().map(|(r, _)| *r).collect();
         let tw = cfg.waypoints();
         let out = net.trajectories(feats, extent(cfg), &rois);
@@ -263,6 +279,15 @@ pub fn optimizer() -> NetOptimizer {
 #[allow(clippy::too_many_arguments)]
 pub fn step_on(net: LiRaNet, optim: &mut NetOptimizer, cfg: &RuntimeConfig, inputs: ModelInputs, targets: &[FrameTargets], settings: &TrainSettings, lr: f64, rng: &mut Rng, device: &Device) -> (LiRaNet, LossParts) {
     let (l, parts) = loss_on(&net, cfg, inputs, targets, settings, rng, device);
+    let grads = GradientsParams::from_grads(l.backward(), &net);
+    (optim.step(lr, net, grads), parts)
+}
+
+/// One optimisation step on a prepared batch with its ROIs placed and its loss divided by `norm`
+/// ([`loss_placed`]); a data-parallel worker's step on its shard.
+#[allow(clippy::too_many_arguments)]
+pub fn step_placed(net: LiRaNet, optim: &mut NetOptimizer, cfg: &RuntimeConfig, inputs: ModelInputs, targets: &[FrameTargets], placed: Vec<(Roi, Vec<Option<[f32; 2]>>)>, norm: f32, settings: &TrainSettings, lr: f64, device: &Device) -> (LiRaNet, LossParts) {
+    let (l, parts) = loss_placed(&net, cfg, inputs, targets, placed, norm, settings, device);
     let grads = GradientsParams::from_grads(l.backward(), &net);
     (optim.step(lr, net, grads), parts)
 }
