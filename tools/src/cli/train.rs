@@ -189,10 +189,10 @@ pub fn run(args: Args) {
         None => liranet_tools::train::run::train_on(&recipe, None, &workers, &out, &mut progress, &mut |m| pb.println(m)),
     };
     pb.finish();
-    if source.is_some() && !step_times.is_empty() {
+    if !step_times.is_empty() {
         // The first step includes the last phase's tail (anchors, optimiser set-up): the median.
         step_times.sort_by(f64::total_cmp);
-        eprintln!("training step time: median {:.3} s over {} steps (batch {batch})", step_times[step_times.len() / 2], step_times.len());
+        eprintln!("training step time: median {:.3} s over {} steps (global batch {batch}, {} worker(s))", step_times[step_times.len() / 2], step_times.len(), recipe.world_size);
     }
     match r {
         Ok(p) => println!("wrote {}", p.display()),

@@ -313,6 +313,7 @@ pub fn train_data_parallel(net: LiRaNet, store: Arc<Vec<CompactSample>>, devices
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::train::trainer::tests::tiny;
     use crate::train::trainer::{det_grid, step_placed};
     use burn::module::{Module, ModuleVisitor};
     use liranet::model::network::{LiRaNetConfig, TrajectoryFormulation};
@@ -365,16 +366,6 @@ mod tests {
         assert!(said.is_empty(), "refused before any phase: {said:?}");
         assert!(!dir.join("state.json").exists() && !dir.join("checkpoint.safetensors").exists());
         std::fs::remove_dir_all(&dir).ok();
-    }
-
-    fn tiny() -> RuntimeConfig {
-        let mut c = RuntimeConfig::compact();
-        (c.lidar.x_min, c.lidar.x_max, c.lidar.y_min, c.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        c.lidar.z_resolution_m = 2.0;
-        c.lidar.sweeps = 2;
-        c.radar.sweeps = 2;
-        c.radar.history_s = 0.2;
-        c
     }
 
     fn store_for(cfg: &RuntimeConfig) -> Vec<CompactSample> {

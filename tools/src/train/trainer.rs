@@ -300,14 +300,14 @@ pub fn step(net: LiRaNet, optim: &mut NetOptimizer, cfg: &RuntimeConfig, samples
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::sim::dataset::samples;
     use liranet::model::network::{LiRaNetConfig, TrajectoryFormulation};
     use crate::sim::scene::{Scene, SceneConfig};
 
     /// A tiny runtime config: 24 m square at 0.4 m, 2 lidar sweeps × 3 z bins, 2 radar sweeps.
-    fn tiny() -> RuntimeConfig {
+    pub(crate) fn tiny() -> RuntimeConfig {
         let mut c = RuntimeConfig::compact();
         (c.lidar.x_min, c.lidar.x_max, c.lidar.y_min, c.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
         c.lidar.z_resolution_m = 2.0;
