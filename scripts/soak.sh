@@ -20,7 +20,9 @@
 # Environment: LIRANET_PREFIX (the installed package, default build/prefix, where scripts/test.sh
 # installs it), LIRANET_SOAK_BUILD (build folder and logs, default build/soak),
 # LIRANET_SOAK_RECORD_DIR (default $LIRANET_SOAK_BUILD/recordings), LIRANET_MODEL (default
-# models/liranet-compact.safetensors), LIRANET_CONFIG (config JSON, default: the library's default).
+# models/liranet-compact.safetensors), LIRANET_CONFIG (config JSON, default: the library's default),
+# LIRANET_SOAK_MALLOC (realtime, the default: glibc set as a real-time host sets it, no mmap'd
+# blocks and no heap trimming; or default: glibc's defaults; docs/SOAK.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -46,7 +48,7 @@ fi
 cmake -S tests/c -B "$BUILD/cmake" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release -DLIRANET_SANITIZE=OFF \
   -DLIRANET_SOAK_RECORDING=$RECORDING >/dev/null
 cmake --build "$BUILD/cmake" --target soak >/dev/null
-ARGS=(--model "$MODEL" --minutes "$MINUTES" --latency-gate "$GATE" --csv "$BUILD/soak-${MINUTES}min")
+ARGS=(--model "$MODEL" --minutes "$MINUTES" --latency-gate "$GATE" --csv "$BUILD/soak-${MINUTES}min" --malloc "${LIRANET_SOAK_MALLOC:-realtime}")
 [ -n "${LIRANET_CONFIG:-}" ] && ARGS+=(--config "$LIRANET_CONFIG")
 if [ "$RECORDING" = ON ]; then
   rm -rf "$RECORD_DIR"

@@ -1,7 +1,11 @@
 /* Soak test (issue 11, point 7): a long stream pushed through the C ABI in real time.
  *
  *   soak --model WEIGHTS [--minutes M] [--config JSON] [--record-dir DIR] [--latency-gate PCT|off]
- *        [--csv PREFIX]
+ *        [--csv PREFIX] [--rotate-every S] [--malloc realtime|default]
+ *
+ * --malloc realtime (the default) sets glibc's allocator as a real-time host does before it
+ * starts (no mmap'd blocks, no heap trimming, two arenas per core); default leaves glibc's
+ * defaults (docs/SOAK.md compares the two).
  *
  * Wall-clock paced, one thread per sensor, as sensor driver callbacks do:
  *   poses   100 Hz, pushed at their timestamp (the ego drives laps of a 250 m ring road, speed
@@ -36,6 +40,7 @@
 #include <liranet.h>
 
 #include <errno.h>
+#include <malloc.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -667,6 +672,7 @@ static long long file_bytes(const char *path) {
 
 int main(int argc, char **argv) {
   double minutes = 60.0, gate_pct = 5.0;
+  int malloc_realtime = 1;
   int64_t rotate_us = ROTATE_US;
   const char *model = NULL, *config = NULL, *record_dir = NULL, *csv = NULL;
   for (int i = 1; i < argc; ++i) {
@@ -686,8 +692,16 @@ int main(int argc, char **argv) {
       if (rotate_us < 60000000LL) rotate_us = 60000000LL;
     } else if (strcmp(argv[i], "--csv") == 0 && i + 1 < argc) {
       csv = argv[++i];
+    } else if (strcmp(argv[i], "--malloc") == 0 && i + 1 < argc) {
+      ++i;
+      if (strcmp(argv[i], "realtime") == 0) malloc_realtime = 1;
+      else if (strcmp(argv[i], "default") == 0) malloc_realtime = 0;
+      else {
+        fprintf(stderr, "soak: --malloc takes realtime or default\n");
+        return 2;
+      }
     } else {
-      fprintf(stderr, "usage: %s --model WEIGHTS [--minutes M] [--config JSON] [--record-dir DIR] [--latency-gate PCT|off] [--csv PREFIX] [--rotate-every S]\n",
+      fprintf(stderr, "usage: %s --model WEIGHTS [--minutes M] [--config JSON] [--record-dir DIR] [--latency-gate PCT|off] [--csv PREFIX] [--rotate-every S] [--malloc realtime|default]\n",
               argv[0]);
       return 2;
     }
@@ -695,6 +709,20 @@ int main(int argc, char **argv) {
   if (!model || !(minutes > 0.0)) {
     fprintf(stderr, "soak: --model is required and --minutes must be > 0\n");
     return 2;
+  }
+  if (malloc_realtime) {
+    /* What a real-time Linux host sets before it starts (the RT-Preempt / ROS 2 real-time
+     * recipe): glibc never serves a block by mmap and never trims its heaps, so buffers freed by
+     * one run are reused by the next — no page faults and no mmap/munmap in steady state, and
+     * resident memory is the heap's high-water mark, reached while warming up. Two arenas per
+     * core bound how many heaps keep such a mark. glibc's defaults instead move the mmap and trim
+     * thresholds with the sizes freed, and resident memory wanders with the machine's load
+     * (docs/SOAK.md). */
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    if (!mallopt(M_MMAP_MAX, 0) || !mallopt(M_TRIM_THRESHOLD, -1) || !mallopt(M_ARENA_MAX, (int)(cores > 0 ? 2 * cores : 2))) {
+      fprintf(stderr, "soak: mallopt refused the real-time settings\n");
+      return 2;
+    }
   }
   end_us = (int64_t)(minutes * 60e6);
   max_runs = (size_t)(minutes * 600.0) + 16;
@@ -761,8 +789,8 @@ int main(int argc, char **argv) {
 #else
   const char *rec_note = "not built in";
 #endif
-  printf("soak: %.1f min of stream time in real time; model %s; config %s; recording %s\n", minutes, model, config ? config : "(default)",
-         rec_note);
+  printf("soak: %.1f min of stream time in real time; model %s; config %s; recording %s; malloc %s\n", minutes, model,
+         config ? config : "(default)", rec_note, malloc_realtime ? "realtime (no mmap, no trim)" : "glibc defaults");
   fflush(stdout);
   int64_t next_progress = 60000000LL;
   for (;;) {
