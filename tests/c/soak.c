@@ -28,7 +28,7 @@
  * Built with SOAK_WITH_RECORDING (scripts/soak.sh defines it when the installed header has the
  * recording API), a recording runs all the time in --record-dir, rotated every 5 minutes of
  * stream time (--rotate-every; stop, start the next file, delete the previous one) so an hour
- * does not fill the disk.
+ * does not fill the disk, plus one warm-up rotation at 30 s (before the first RSS point).
  *
  * Report: RSS after the first minute (at the same point of the rotation cycle as the end; half
  * the run when it is shorter than 2 minutes) and at the end, errors (any status other than OK,
@@ -65,6 +65,7 @@
 #define MAP_PERIOD_US 5000000
 #define RSS_SUB_US 1000000LL     /* RSS sampled every second ... */
 #define RSS_PERIOD_US 10000000LL /* ... and reported as the median of each 10 s */
+#define WARMUP_ROTATE_US 30000000LL /* the warm-up rotation (see main) */
 #define ROTATE_OFFSET_US 5000000LL /* rotations 5 s after the RSS report times (see main) */
 #define ROTATE_US (300LL * 1000000LL) /* default; --rotate-every S (whole minutes) */
 #define LIDAR_POINTS 28000 /* returns per sweep */
@@ -770,6 +771,12 @@ int main(int argc, char **argv) {
     ++rec_files;
   }
   int64_t next_rotate = rotate_us + ROTATE_OFFSET_US;
+  /* One warm-up rotation at 30 s, before the first-minute RSS point: starting a recording
+   * queues a snapshot of everything the context holds (five lidar sweeps, the radar frames, the
+   * map tile, the pose history: ~3 MB at once), which at t = 0 is empty; the first rotation with
+   * full buffers sets the heap's high-water mark (+2.8 MB, measured: docs/SOAK.md), and a
+   * memory check must start after every code path has run once. */
+  int64_t warmup_rotate = WARMUP_ROTATE_US;
 #else
   if (record_dir) fprintf(stderr, "soak: built without SOAK_WITH_RECORDING: --record-dir ignored, no recording\n");
 #endif
@@ -797,10 +804,11 @@ int main(int argc, char **argv) {
     int64_t t = next_progress < end_us ? next_progress : end_us;
 #ifdef SOAK_WITH_RECORDING
     if (record_dir && next_rotate < t) t = next_rotate;
+    if (record_dir && warmup_rotate > 0 && warmup_rotate < t) t = warmup_rotate;
 #endif
     sleep_until_us(t);
 #ifdef SOAK_WITH_RECORDING
-    if (record_dir && t == next_rotate) {
+    if (record_dir && (t == next_rotate || t == warmup_rotate)) {
       int next = 1 - rec_cur;
       snprintf(rec_path[next], sizeof rec_path[next], "%s/soak-%03d.lrec", record_dir, rec_files);
       if ((s = liranet_context_stop_recording(ctx)) != LIRANET_STATUS_OK) failed("stop_recording", t, s);
@@ -811,7 +819,8 @@ int main(int argc, char **argv) {
       unlink(rec_path[rec_cur]);
       rec_cur = next;
       ++rec_files;
-      next_rotate += rotate_us;
+      if (t == warmup_rotate) warmup_rotate = 0;
+      else next_rotate += rotate_us;
     }
 #endif
     if (t == next_progress || t == end_us) {
