@@ -230,8 +230,7 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
     let ncfg = recipe.network.apply(LiRaNetConfig::for_runtime(cfg).with_modes(recipe.modes).with_trajectory(Some(recipe.trajectory)));
     let resuming = ckpt.exists() && state_path.exists();
     let (mut net, mut state) = if resuming {
-        let st: State = serde_json::from_str(&std::fs::read_to_string(&state_path).map_err(|e| e.to_string())?).map_err(|e| format!("state.json: {e}"))?;
-        let mut st: State = st;
+        let mut st: State = serde_json::from_str(&std::fs::read_to_string(&state_path).map_err(|e| e.to_string())?).map_err(|e| format!("state.json: {e}"))?;
         if resumable(&st.recipe) != resumable(recipe) {
             return Err(format!("{} holds a run of another recipe; use a new --out", out.display()));
         }
