@@ -116,6 +116,29 @@ impl Default for DetectionConfig {
     }
 }
 
+fn default_queue_mib() -> usize {
+    32
+}
+
+/// Flight-recorder settings (`liranet_context_start_recording`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordingConfig {
+    /// Size of the ring of encoded records between the pushing threads and the recorder's writer
+    /// thread, MiB, allocated and touched when a recording starts (so a recording's memory does
+    /// not grow however far the disk falls behind). When it is full, records are dropped and a gap
+    /// record counts them. In [2, 4096]; default 32 (3.5 s of the compact preset's streams at
+    /// 9 MB/s).
+    #[serde(default = "default_queue_mib")]
+    pub queue_mib: usize,
+}
+
+impl Default for RecordingConfig {
+    fn default() -> Self {
+        RecordingConfig { queue_mib: default_queue_mib() }
+    }
+}
+
 /// The HD-map raster input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -178,6 +201,9 @@ pub struct Config {
     /// Detection decoding (score threshold).
     #[serde(default)]
     pub detection: DetectionConfig,
+    /// Flight recorder.
+    #[serde(default)]
+    pub recording: RecordingConfig,
 }
 
 /// Derived grid sizes (cells, bins, tensor shapes).
@@ -244,6 +270,7 @@ impl Config {
             buffer: BufferConfig { max_pose_extrapolation_s: 0.05, max_poses: 4096, velocity_window_s: 0.05, pose_history_s: None },
             device: DeviceKind::Cpu,
             detection: DetectionConfig::default(),
+            recording: RecordingConfig::default(),
         }
     }
 
@@ -292,6 +319,7 @@ impl Config {
             buffer: BufferConfig { max_pose_extrapolation_s: 0.05, max_poses: 4096, velocity_window_s: 0.05, pose_history_s: None },
             device: DeviceKind::Cpu,
             detection: DetectionConfig::default(),
+            recording: RecordingConfig::default(),
         }
     }
 
@@ -452,6 +480,10 @@ impl Config {
         let st = self.detection.score_threshold;
         if !(st.is_finite() && (0.0..1.0).contains(&st)) {
             return Err(bad("detection.score_threshold", format!("must be in [0, 1), got {st}")));
+        }
+        let q = self.recording.queue_mib;
+        if !(2..=4096).contains(&q) {
+            return Err(bad("recording.queue_mib", format!("must be in 2..=4096 MiB, got {q}")));
         }
         Ok(())
     }

@@ -347,28 +347,30 @@ impl Pipeline {
         };
         let started_unix_us = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_micros() as i64).unwrap_or(0);
         let header = Header { library_version: crate::VERSION.to_string(), config_json: self.cfg.to_json(), weights_path, weights_sha256, started_unix_us };
-        let r = Recorder::start(path, &header)?;
+        let r = Recorder::start(path, &header, self.cfg.recording.queue_mib)?;
         // The write lock keeps every push and snapshot out while the held state is copied.
+        // The state goes in whole (waiting for the writer when it is larger than the ring): no
+        // other thread can send to this recorder yet.
         for &(t, pose) in read(&self.poses).iter() {
-            r.send(&Record::Pose { t_us: t, pose });
+            r.send_state(&Record::Pose { t_us: t, pose }.encode());
         }
         for s in lock(&self.lidar).iter() {
-            r.send_body(crate::recording::format::lidar_body(s).0);
+            r.send_state(&crate::recording::format::lidar_body(s).0);
         }
         {
             let rb = lock(&self.radar);
             for f in rb.iter() {
-                r.send_body(crate::recording::format::radar_body(f).0);
+                r.send_state(&crate::recording::format::radar_body(f).0);
             }
             for (sensor_id, first_us, last_us) in rb.sensors() {
-                r.send(&Record::RadarSensor { sensor_id, first_us, last_us });
+                r.send_state(&Record::RadarSensor { sensor_id, first_us, last_us }.encode());
             }
         }
         if let Some(m) = read(&self.map).as_ref() {
-            r.send_body(crate::recording::format::map_body(m).0);
+            r.send_state(&crate::recording::format::map_body(m).0);
         }
-        r.send(&Record::Decode(*read(&self.decode)));
-        r.send(&Record::StateEnd);
+        r.send_state(&Record::Decode(*read(&self.decode)).encode());
+        r.send_state(&Record::StateEnd.encode());
         log::info(("recording", 0), || format!("recording to {}", path.display()));
         *slot = Some(r);
         Ok(())

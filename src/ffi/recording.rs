@@ -19,8 +19,9 @@ use super::{non_null, with_context};
 /// - `path`: NUL-terminated UTF-8; copied, the caller keeps ownership.
 /// - Threading: any thread. It waits for pushes and runs in flight to reach a consistent point;
 ///   afterwards a push blocks its thread only while its data is copied (a writer thread does the
-///   file I/O). Records beyond 512 MiB waiting to be written are dropped (a gap record says so)
-///   rather than blocking a sensor thread.
+///   file I/O). Records go through a fixed ring of `recording.queue_mib` MiB (config; default
+///   32), allocated when the recording starts; when it is full (a disk slower than the sensors),
+///   records are dropped (a gap record says how many) rather than blocking a sensor thread.
 /// - A failure while writing (disk full) stops the recording but never a push or a run; it is
 ///   logged and reported by `liranet_context_stop_recording`.
 /// - Errors: `LIRANET_STATUS_RECORDING` when the context is already recording or the file cannot

@@ -10,4 +10,4 @@ pub mod format;
 mod writer;
 
 pub use format::{Contents, Header, ModeView, ObjectView, Reader, WaypointView, Record, ResultView, Stop, decode_result, encode_result, read};
-pub use writer::{MAX_QUEUED_BYTES, Recorder, Sink, Summary};
+pub use writer::{Recorder, Sink, Summary};

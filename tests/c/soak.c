@@ -500,10 +500,15 @@ typedef struct {
  * every 10 s as the median of that window's samples: with a recording on, RSS also follows the
  * recording's write queue by ~1-2 MB from one second to the next. */
 static double *rss;
+/* glibc's own account at the same moments (mallinfo2): bytes in use by live allocations, and
+ * bytes the heaps hold from the system (in use + free inside them). Growth of the first is
+ * memory someone keeps; growth of the second alone is fragmentation. */
+static double *heap_used, *heap_held;
 static size_t n_rss, max_rss;
 static const int64_t rss_period_us = RSS_SUB_US;
 static atomic_int rss_final; /* the sample at end_us is taken */
 static double rss_mb(void);
+static void heap_sample(double *used_mb, double *held_mb);
 
 static run_sample *runs;
 static size_t n_runs, max_runs; /* written by the planner only; read after it is joined */
@@ -530,7 +535,10 @@ static void *planner_thread(void *arg) {
     }
     int64_t now = now_us();
     while (now >= rss_due && !atomic_load(&rss_final)) { /* quiescent: no result of ours alive */
-      if (n_rss < max_rss) rss[n_rss++] = rss_mb();
+      if (n_rss < max_rss) {
+        heap_sample(&heap_used[n_rss], &heap_held[n_rss]);
+        rss[n_rss++] = rss_mb();
+      }
       if (rss_due >= end_us) atomic_store(&rss_final, 1);
       rss_due = rss_due + rss_period_us > end_us && rss_due < end_us ? end_us : rss_due + rss_period_us;
     }
@@ -600,17 +608,30 @@ static int64_t rss_due_at(size_t i) {
 
 static int cmp_double(const void *a, const void *b);
 
-/* Median of the RSS samples due in (from, to]; -1 when there are none. */
-static double rss_median(int64_t from, int64_t to) {
+/* Median of the samples of `a` due in (from, to]; -1 when there are none. */
+static double sample_median(const double *a, int64_t from, int64_t to) {
   double v[64];
   size_t n = 0;
   for (size_t i = 0; i < n_rss && n < 64; ++i) {
     int64_t t = rss_due_at(i);
-    if (t > from && t <= to) v[n++] = rss[i];
+    if (t > from && t <= to) v[n++] = a[i];
   }
   if (n == 0) return -1.0;
   qsort(v, n, sizeof v[0], cmp_double);
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static double rss_median(int64_t from, int64_t to) { return sample_median(rss, from, to); }
+
+static void heap_sample(double *used_mb, double *held_mb) {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+  struct mallinfo2 m = mallinfo2();
+  *used_mb = (double)(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+  *held_mb = (double)(m.arena + m.hblkhd) / (1024.0 * 1024.0);
+#else
+  *used_mb = -1.0;
+  *held_mb = -1.0;
+#endif
 }
 
 static double rss_mb(void) {
@@ -730,9 +751,17 @@ int main(int argc, char **argv) {
   runs = (run_sample *)calloc(max_runs, sizeof *runs);
   max_rss = (size_t)(minutes * 60e6 / (double)rss_period_us) + 4;
   rss = (double *)calloc(max_rss, sizeof *rss);
+  heap_used = (double *)calloc(max_rss, sizeof *heap_used);
+  heap_held = (double *)calloc(max_rss, sizeof *heap_held);
+  if (!runs || !rss || !heap_used || !heap_held) {
+    fprintf(stderr, "soak: out of memory for the sample arrays\n");
+    return 2;
+  }
   /* Touch the sample arrays now, so their pages do not show up as growth later. */
   memset(runs, 0, max_runs * sizeof *runs);
   memset(rss, 0, max_rss * sizeof *rss);
+  memset(heap_used, 0, max_rss * sizeof *heap_used);
+  memset(heap_held, 0, max_rss * sizeof *heap_held);
 
   liranet_set_log_level(LIRANET_LOG_WARN);
   liranet_set_log_callback(on_log, NULL);
@@ -851,6 +880,8 @@ int main(int argc, char **argv) {
   int64_t base_at = end_us >= 120000000LL ? end_us - (end_us - 60000000LL) / cycle * cycle : end_us / 2 - (end_us / 2) % RSS_PERIOD_US;
   if (base_at < RSS_PERIOD_US) base_at = RSS_PERIOD_US;
   double rss_base = rss_median(base_at - RSS_PERIOD_US, base_at), rss_end = rss_median(end_us - RSS_PERIOD_US, end_us);
+  double used_base = sample_median(heap_used, base_at - RSS_PERIOD_US, base_at), used_end = sample_median(heap_used, end_us - RSS_PERIOD_US, end_us);
+  double held_base = sample_median(heap_held, base_at - RSS_PERIOD_US, base_at), held_end = sample_median(heap_held, end_us - RSS_PERIOD_US, end_us);
   atomic_store(&stop, 1);
   for (int i = 0; i < nth; ++i) pthread_join(th[i], NULL);
   int64_t wall_us = now_us();
@@ -892,6 +923,9 @@ int main(int argc, char **argv) {
          (long long)no_data_before_first);
   printf("RSS (median of the 1 s samples of 10 s): %.1f MB at %.0f s, %.1f MB at the end (%+.2f %%); largest sample %.1f MB\n", rss_base,
          (double)base_at / 1e6, rss_end, growth, rss_max);
+  if (used_base >= 0)
+    printf("malloc (mallinfo2, same samples): in use %.1f -> %.1f MB (%+.2f MB), held from the system %.1f -> %.1f MB (%+.2f MB)\n", used_base, used_end,
+           used_end - used_base, held_base, held_end, held_end - held_base);
   printf("liranet_run wall time, first %.1f min: p50 %.1f ms, p99 %.1f ms (n %zu; network p50 %.1f ms)\n", (double)win / 60e6, first.p50,
          first.p99, first.n, first.net_p50);
   printf("liranet_run wall time, last  %.1f min: p50 %.1f ms, p99 %.1f ms (n %zu; network p50 %.1f ms)\n", (double)win / 60e6, last.p50,
@@ -907,10 +941,11 @@ int main(int argc, char **argv) {
     snprintf(path, sizeof path, "%s_rss.csv", csv);
     FILE *f = fopen(path, "w");
     if (f) {
-      fprintf(f, "t_s,rss_mb_median_10s\n");
+      fprintf(f, "t_s,rss_mb_median_10s,malloc_in_use_mb,malloc_held_mb\n");
       for (int64_t t = RSS_PERIOD_US;; t += RSS_PERIOD_US) {
         if (t > end_us) t = end_us;
-        fprintf(f, "%.1f,%.2f\n", (double)t * 1e-6, rss_median(t - RSS_PERIOD_US, t));
+        fprintf(f, "%.1f,%.2f,%.2f,%.2f\n", (double)t * 1e-6, rss_median(t - RSS_PERIOD_US, t), sample_median(heap_used, t - RSS_PERIOD_US, t),
+                sample_median(heap_held, t - RSS_PERIOD_US, t));
         if (t >= end_us) break;
       }
       fclose(f);
@@ -945,5 +980,7 @@ int main(int argc, char **argv) {
   printf("SOAK %s\n", fail ? "FAIL" : "PASS");
   free(runs);
   free(rss);
+  free(heap_used);
+  free(heap_held);
   return fail;
 }
