@@ -114,6 +114,8 @@ pub struct Pipeline {
     /// starting or stopping a recording never splits a push), and, while recording, the
     /// recorder's ordering lock from before it touches a buffer until its copy is queued.
     recorder: RwLock<Option<Recorder>>,
+    /// The last recording's ring blocks, kept for the next recording (rotation allocates nothing).
+    spare_blocks: Mutex<Vec<Vec<u8>>>,
 }
 
 /// What `inputs` takes from the buffers under their locks.
@@ -169,6 +171,7 @@ impl Pipeline {
             decode: RwLock::new(DecodeConfig { score_threshold: cfg.detection.score_threshold, ..DecodeConfig::default() }),
             newest_ref_us: AtomicI64::new(i64::MIN),
             recorder: RwLock::new(None),
+            spare_blocks: Mutex::new(Vec::new()),
             cfg,
         })
     }
@@ -347,7 +350,8 @@ impl Pipeline {
         };
         let started_unix_us = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_micros() as i64).unwrap_or(0);
         let header = Header { library_version: crate::VERSION.to_string(), config_json: self.cfg.to_json(), weights_path, weights_sha256, started_unix_us };
-        let r = Recorder::start(path, &header, self.cfg.recording.queue_mib)?;
+        let spare = std::mem::take(&mut *lock(&self.spare_blocks));
+        let r = Recorder::start(path, &header, self.cfg.recording.queue_mib, spare)?;
         // The write lock keeps every push and snapshot out while the held state is copied.
         // The state goes in whole (waiting for the writer when it is larger than the ring): no
         // other thread can send to this recorder yet.
@@ -386,6 +390,7 @@ impl Pipeline {
         if let Ok(Some(s)) = &s {
             log::info(("recording", 1), || format!("recording to {} stopped: {} records, {} bytes, {} dropped", r.path().display(), s.records, s.bytes, s.dropped));
         }
+        *lock(&self.spare_blocks) = r.into_blocks();
         s
     }
 

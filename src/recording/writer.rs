@@ -259,9 +259,11 @@ fn writer_loop(mut f: File, shared: Arc<Shared>, path: PathBuf) -> std::result::
 }
 
 impl Recorder {
-    /// Creates (truncates) `path`, writes the preamble and the header, allocates and touches the
-    /// ring (`queue_mib` MiB, at least two blocks) and starts the writer thread.
-    pub fn start(path: &Path, header: &Header, queue_mib: usize) -> Result<Recorder> {
+    /// Creates (truncates) `path`, writes the preamble and the header, sets up the ring
+    /// (`queue_mib` MiB, at least two blocks: the blocks of `spare`, a previous recording's
+    /// [`Recorder::into_blocks`], first, then new ones, allocated and touched now) and starts the
+    /// writer thread.
+    pub fn start(path: &Path, header: &Header, queue_mib: usize, mut spare: Vec<Vec<u8>>) -> Result<Recorder> {
         let io = |e: std::io::Error| Error::Recording(format!("cannot create the recording {}: {e}", path.display()));
         let mut f = File::create(path).map_err(io)?;
         let h = header.encode();
@@ -272,16 +274,25 @@ impl Recorder {
         head.extend_from_slice(&crc);
         f.write_all(&head).map_err(io)?;
         let blocks = (queue_mib * (1 << 20) / BLOCK_BYTES).max(2);
-        let block = || {
-            // Touched now (written), so that the ring's pages are resident from the start.
-            let mut b = vec![0u8; BLOCK_BYTES];
-            b.fill(1);
-            b.clear();
-            b
+        spare.retain(|b| b.capacity() == BLOCK_BYTES);
+        spare.truncate(blocks);
+        let mut block = || match spare.pop() {
+            Some(mut b) => {
+                b.clear();
+                b
+            }
+            None => {
+                // Touched now (written), so that the ring's pages are resident from the start.
+                let mut b = vec![0u8; BLOCK_BYTES];
+                b.fill(1);
+                b.clear();
+                b
+            }
         };
+        let open = block();
         let ring = Ring {
             free: (1..blocks).map(|_| block()).collect(),
-            open: block(),
+            open,
             sealed: VecDeque::with_capacity(blocks),
             blocks,
             pending_gap: 0,
@@ -332,6 +343,21 @@ impl Recorder {
     /// [`Recorder::stop`] reports it.
     pub(crate) fn send_state(&self, body: &[u8]) {
         let _ = self.shared.send_waiting(body);
+    }
+
+    /// The ring's blocks, once stopped, for the next recording to reuse (so that rotating
+    /// recordings allocates nothing: blocks freed and allocated again would let other allocations
+    /// take their place in between and the heap grow). Empty while still recording.
+    pub fn into_blocks(self) -> Vec<Vec<u8>> {
+        if self.thread.lock().unwrap_or_else(|e| e.into_inner()).is_some() {
+            return Vec::new();
+        }
+        let mut r = self.shared.lock();
+        let mut v: Vec<Vec<u8>> = std::mem::take(&mut r.free);
+        v.extend(r.sealed.drain(..));
+        v.push(std::mem::take(&mut r.open));
+        v.retain(|b| b.capacity() == BLOCK_BYTES);
+        v
     }
 
     /// A handle for sending a later record (a run's result).
@@ -406,7 +432,7 @@ mod tests {
     #[test]
     fn records_cross_blocks_in_order() {
         let p = tmp("order");
-        let r = Recorder::start(&p, &header(), 8).unwrap();
+        let r = Recorder::start(&p, &header(), 8, Vec::new()).unwrap();
         assert_eq!(r.queue_bytes(), 8 * BLOCK_BYTES);
         let mut sent = Vec::new();
         for i in 0..60u64 {
@@ -439,7 +465,7 @@ mod tests {
     #[test]
     fn a_full_ring_drops_and_says_so() {
         let p = tmp("full");
-        let r = Recorder::start(&p, &header(), 2).unwrap();
+        let r = Recorder::start(&p, &header(), 2, Vec::new()).unwrap();
         // Records larger than the whole ring never fit, whatever the writer does.
         let too_big = result(0, BLOCK_BYTES / 2 + 1);
         r.send(&too_big);
@@ -456,7 +482,7 @@ mod tests {
         assert!(got == want, "{} records, not the gap, the small one and the gap", got.len());
         // A record larger than the ring does go through the waiting path, in pieces.
         let p2 = tmp("big");
-        let r = Recorder::start(&p2, &header(), 2).unwrap();
+        let r = Recorder::start(&p2, &header(), 2, Vec::new()).unwrap();
         r.send_state(&too_big.encode());
         r.stop().unwrap();
         let c = read(&std::fs::read(&p2).unwrap()).unwrap();
@@ -465,11 +491,32 @@ mod tests {
         let _ = (std::fs::remove_file(&p), std::fs::remove_file(&p2));
     }
 
+    /// A stopped recording's blocks serve the next one: the same allocations, nothing new.
+    #[test]
+    fn blocks_are_reused_by_the_next_recording() {
+        let p = tmp("reuse");
+        let r = Recorder::start(&p, &header(), 4, Vec::new()).unwrap();
+        r.send(&result(1, 100));
+        r.stop().unwrap();
+        let blocks = r.into_blocks();
+        assert_eq!(blocks.len(), 4);
+        let addrs: std::collections::BTreeSet<usize> = blocks.iter().map(|b| b.as_ptr() as usize).collect();
+        let r = Recorder::start(&p, &header(), 4, blocks).unwrap();
+        r.send(&result(2, 100));
+        r.stop().unwrap();
+        let again: std::collections::BTreeSet<usize> = r.into_blocks().iter().map(|b| b.as_ptr() as usize).collect();
+        assert_eq!(again, addrs);
+        let c = read(&std::fs::read(&p).unwrap()).unwrap();
+        assert_eq!(c.stop, Stop::Complete);
+        assert_eq!(c.records.iter().map(|(_, r)| seq_of(r)).collect::<Vec<_>>(), vec![2], "the second file holds only its own record");
+        let _ = std::fs::remove_file(&p);
+    }
+
     /// Many threads sending at once: every record arrives whole (none interleaved with another).
     #[test]
     fn concurrent_senders_never_interleave() {
         let p = tmp("threads");
-        let r = Recorder::start(&p, &header(), 64).unwrap();
+        let r = Recorder::start(&p, &header(), 64, Vec::new()).unwrap();
         std::thread::scope(|sc| {
             for t in 0..4u64 {
                 let r = &r;
