@@ -1,5 +1,6 @@
-//! Network forward on the compact preset's input sizes (flex CPU backend), radar on and off.
-//! Run: `cargo bench --bench network`.
+//! Dense network forward on the compact preset's input sizes, radar on and off, on both CPU
+//! engines: burn-flex (`cpu_engine: burn`) and the native channels-last path (`native`, the
+//! default; radar MLPs on burn in both). Run: `cargo bench --bench network`.
 
 use burn::prelude::*;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -36,6 +37,16 @@ fn bench(c: &mut Criterion) {
                 let rf = (radar > 0).then(|| radar_slots(&d));
                 let (det, _) = net.forward(lidar.clone(), rf.as_ref(), map.clone());
                 black_box(det.into_data())
+            })
+        });
+        let native = liranet::model::native::NativeDense::new(&net).expect("native layers");
+        let (lidar_v, map_v) = (vec![0f32; 30 * 200 * 200], vec![0f32; 3 * 200 * 200]);
+        g.bench_function(if radar > 0 { "native_radar_on" } else { "native_radar_off" }, |b| {
+            b.iter(|| {
+                let rf = (radar > 0).then(|| radar_slots(&d));
+                let r = rf.as_ref().and_then(|rb| net.radar_features(rb));
+                let out = native.forward(&lidar_v, [30, 200, 200], &map_v, [3, 200, 200], r.as_ref().map(|(v, s)| (v.as_slice(), *s)));
+                black_box(out.det.to_chw())
             })
         });
     }

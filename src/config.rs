@@ -26,6 +26,19 @@ pub enum DeviceKind {
     Auto,
 }
 
+/// Which engine runs the dense network when it runs on the CPU (`device` `cpu`, or `auto`
+/// without a GPU).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum CpuEngine {
+    /// The native channels-last path (`model::native`): the same layers and weights, equal to
+    /// burn's within 1e-5, several times faster on the CPU.
+    #[default]
+    Native,
+    /// burn's `flex` backend for every layer (the reference).
+    Burn,
+}
+
 /// The lidar BEV grid. Cell `(row, col)` covers
 /// `x ∈ [x_min + col·res, x_min + (col+1)·res)`, `y ∈ [y_min + row·res, y_min + (row+1)·res)`
 /// in the reference vehicle frame (x forward, y left, z up, metres).
@@ -198,6 +211,9 @@ pub struct Config {
     pub buffer: BufferConfig,
     /// Compute device for the network.
     pub device: DeviceKind,
+    /// The dense network's engine on the CPU (optional; default `native`).
+    #[serde(default)]
+    pub cpu_engine: CpuEngine,
     /// Detection decoding (score threshold).
     #[serde(default)]
     pub detection: DetectionConfig,
@@ -271,6 +287,7 @@ impl Config {
             device: DeviceKind::Cpu,
             detection: DetectionConfig::default(),
             recording: RecordingConfig::default(),
+            cpu_engine: CpuEngine::default(),
         }
     }
 
@@ -320,6 +337,7 @@ impl Config {
             device: DeviceKind::Cpu,
             detection: DetectionConfig::default(),
             recording: RecordingConfig::default(),
+            cpu_engine: CpuEngine::default(),
         }
     }
 

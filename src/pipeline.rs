@@ -41,6 +41,9 @@ pub struct Model {
     pub weights_path: std::path::PathBuf,
     /// SHA-256 of that file's bytes, lowercase hex (the weights' identity in a recording).
     pub weights_sha256: String,
+    /// The dense network's native CPU path (`cpu_engine: native` on a CPU device), with the
+    /// weights copied out of `net`; `None`: burn runs every layer.
+    pub native: Option<crate::model::native::NativeDense>,
 }
 
 /// Per-stage wall times of one run, milliseconds.
@@ -303,7 +306,8 @@ impl Pipeline {
         let bytes = std::fs::read(path).map_err(|e| Error::Weights(format!("cannot read weights file {}: {e}", path.display())))?;
         let weights_sha256 = sha256_hex(&bytes);
         let (net, net_cfg) = crate::model::weights::load_bytes(bytes, &path.display().to_string(), &self.cfg, &device)?;
-        *write(&self.model) = Some(Arc::new(Model { net, net_cfg, device, weights_path: path.to_path_buf(), weights_sha256 }));
+        let native = (self.cfg.cpu_engine == crate::config::CpuEngine::Native && device == Device::flex()).then(|| crate::model::native::NativeDense::new(&net)).flatten();
+        *write(&self.model) = Some(Arc::new(Model { net, net_cfg, device, weights_path: path.to_path_buf(), weights_sha256, native }));
         log::info(("model loaded", 0), || format!("model loaded from {}", path.display()));
         Ok(())
     }
@@ -454,10 +458,23 @@ impl Pipeline {
     fn infer(&self, model: &Model, t_ref: i64, inputs: BevInputs) -> Result<RunOutput> {
         let t0 = Instant::now();
         let cfg = &self.cfg;
-        let batch = crate::model::input::batch(&[&inputs], &model.device);
-        let (det, feats) = model.net.forward(batch.lidar, batch.radar.as_ref(), batch.map);
-        let [_, _, h, w] = det.dims();
-        let det = to_vec(det)?;
+        let (det, feats, h, w) = match &model.native {
+            Some(native) => {
+                // Radar MLPs on burn (sparse slots), the dense layers native, channels-last.
+                let radar = crate::model::input::radar_batch(&[&inputs], &model.device).and_then(|rb| model.net.radar_features(&rb));
+                let (l, m) = (&inputs.lidar, &inputs.map);
+                let out = native.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)));
+                let (h, w, f) = (out.features.h, out.features.w, out.features.c);
+                let feats = burn::prelude::Tensor::<4>::from_data(burn::prelude::TensorData::new(out.features.to_chw(), [1, f, h, w]), &model.device);
+                (out.det.to_chw(), feats, h, w)
+            }
+            None => {
+                let batch = crate::model::input::batch(&[&inputs], &model.device);
+                let (det, feats) = model.net.forward(batch.lidar, batch.radar.as_ref(), batch.map);
+                let [_, _, h, w] = det.dims();
+                (to_vec(det)?, feats, h, w)
+            }
+        };
         let res = 2.0 * cfg.lidar.resolution_m;
         let dcfg = *read(&self.decode);
         let boxes = decode_boxes(&det, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);

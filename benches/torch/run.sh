@@ -50,8 +50,9 @@ COMPILE_FLAG=()
 [ "${LIRANET_TORCH_NO_COMPILE:-0}" = 1 ] && COMPILE_FLAG=(--no-compile)
 $NICE "$PY" "$HERE/bench.py" "$OUT/dump" --iters "$ITERS" --threads 2 --json "$OUT/torch.json" "${COMPILE_FLAG[@]}"
 
-echo "== bench: liranet (burn-flex, same inputs, right after)"
-$NICE "$DUMP_BIN" --model "$WEIGHTS" --out "$OUT/rust" --iters "$ITERS" --time-only
+echo "== bench: liranet (native engine, then burn-flex; same inputs, right after)"
+$NICE "$DUMP_BIN" --model "$WEIGHTS" --out "$OUT/rust" --iters "$ITERS" --time-only --engine native
+$NICE "$DUMP_BIN" --model "$WEIGHTS" --out "$OUT/rust-burn" --iters "$ITERS" --time-only --engine burn
 echo "end uptime: $(uptime)" >> "$OUT/machine.txt"
 
 echo "== summary"
@@ -62,6 +63,7 @@ out = Path(sys.argv[1])
 dump = json.loads((out / "dump" / "manifest.json").read_text())
 first = dump["timings"]
 second = json.loads((out / "rust" / "timings.json").read_text())
+burn = json.loads((out / "rust-burn" / "timings.json").read_text())
 torch_rows = json.loads((out / "torch.json").read_text())
 check = json.loads((out / "check.json").read_text())
 machine = (out / "machine.txt").read_text().strip().splitlines()
@@ -72,7 +74,7 @@ def stats(ms):
     return {"median_ms": q(0.5), "p99_ms": q(0.99)}
 pooled = stats(first["samples_ms"] + second["samples_ms"])
 threads = second["rayon_threads"]
-rows = [(f"liranet burn-flex ({threads} threads), before + after torch", pooled), ("liranet burn-flex, before torch", first), ("liranet burn-flex, after torch", second)]
+rows = [(f"liranet native ({threads} threads), before + after torch", pooled), ("liranet native, before torch", first), ("liranet native, after torch", second), ("liranet burn-flex (cpu_engine burn), after torch", burn)]
 rows += [(r["impl"] + f" ({torch_rows['threads']} threads)", r) for r in torch_rows["rows"]]
 lines = []
 lines.append(f"weights {dump['model']}; dense forward, {dump['timings']['gflop']:.2f} GFLOP (upper bound: radar MLPs counted on every slot); torch {torch_rows['torch']}")
@@ -90,7 +92,7 @@ for name, r in rows:
     lines.append(f"| {name} | {r['median_ms']:.2f} | {r['p99_ms']:.2f} | {ratio} |")
 text = "\n".join(lines) + "\n"
 (out / "summary.md").write_text(text)
-(out / "summary.json").write_text(json.dumps({"liranet_pooled": pooled, "liranet_before": {k: first[k] for k in ("median_ms", "p99_ms")}, "liranet_after": {k: second[k] for k in ("median_ms", "p99_ms")}, "torch": [{k: r.get(k) for k in ("impl", "median_ms", "p99_ms", "error")} for r in torch_rows["rows"]], "equality": worst}, indent=2) + "\n")
+(out / "summary.json").write_text(json.dumps({"liranet_pooled": pooled, "liranet_before": {k: first[k] for k in ("median_ms", "p99_ms")}, "liranet_after": {k: second[k] for k in ("median_ms", "p99_ms")}, "liranet_burn": {k: burn[k] for k in ("median_ms", "p99_ms")}, "torch": [{k: r.get(k) for k in ("impl", "median_ms", "p99_ms", "error")} for r in torch_rows["rows"]], "equality": worst}, indent=2) + "\n")
 print(text)
 PYEOF
 echo "run.sh: results in $OUT (summary.md, check.json, torch.json, dump/, rust/)"

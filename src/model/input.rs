@@ -123,8 +123,17 @@ pub fn batch(inputs: &[&BevInputs], device: &Device) -> ModelInputs {
     let map: Vec<f32> = inputs.iter().flat_map(|i| i.map.data.iter().copied()).collect();
     let lidar = Tensor::<4>::from_data(TensorData::new(lidar, [b, l[0], l[1], l[2]]), device);
     let map = Tensor::<4>::from_data(TensorData::new(map, [b, m[0], m[1], m[2]]), device);
+    let radar = radar_batch(inputs, device);
+    ModelInputs { lidar, radar, map }
+}
+
+/// The radar part of [`batch`] alone: the associated slots of `inputs` (`None` when the inputs
+/// carry no radar index, i.e. radar is off). The native CPU path uses it: its dense layers read
+/// the lidar and map rasters in place.
+pub fn radar_batch(inputs: &[&BevInputs], device: &Device) -> Option<RadarBatch> {
+    let b = inputs.len();
     let idx = &inputs[0].radar.index.shape; // [M, Hr, Wr, K]
-    let radar = (idx.len() == 4 && idx[0] > 0).then(|| {
+    (idx.len() == 4 && idx[0] > 0).then(|| {
         let [ms, hr, wr, k] = [idx[0], idx[1], idx[2], idx[3]];
         let mut slots = RadarSlots::new(b, ms, hr, wr);
         for (bi, i) in inputs.iter().enumerate() {
@@ -135,6 +144,5 @@ pub fn batch(inputs: &[&BevInputs], device: &Device) -> ModelInputs {
             }
         }
         slots.into_batch(device)
-    });
-    ModelInputs { lidar, radar, map }
+    })
 }

@@ -224,6 +224,36 @@ pub struct LiRaNet {
     roi_samples: usize,
 }
 
+/// The convolutions of one inception block, for the native CPU path ([`crate::model::native`]).
+pub(crate) struct InceptionParts<'a> {
+    pub b1: &'a Conv2d,
+    pub b2: &'a Conv2d,
+    pub b4a: &'a Conv2d,
+    pub b4b: Option<&'a Conv2d>,
+    pub fuse: &'a Conv2d,
+}
+
+/// The dense network's convolutions, for the native CPU path.
+pub(crate) struct DenseParts<'a> {
+    pub lidar: [&'a Conv2d; 3],
+    pub map: [&'a Conv2d; 3],
+    pub radar_down: Vec<&'a Conv2d>,
+    pub block1: InceptionParts<'a>,
+    pub down2: &'a Conv2d,
+    pub block2: InceptionParts<'a>,
+    pub down3: &'a Conv2d,
+    pub block3: InceptionParts<'a>,
+    pub lateral: [&'a Conv2d; 3],
+    pub det_hidden: &'a Conv2d,
+    pub det_out: &'a Conv2d,
+}
+
+impl Inception {
+    fn parts(&self) -> InceptionParts<'_> {
+        InceptionParts { b1: &self.b1.conv, b2: &self.b2.conv, b4a: &self.b4a.conv, b4b: self.b4b.as_ref().map(|c| &c.conv), fuse: &self.fuse }
+    }
+}
+
 /// Trajectory header output for N ROIs.
 #[derive(Debug, Clone)]
 pub struct TrajectoryOutput {
@@ -331,6 +361,39 @@ impl LiRaNetConfig {
 }
 
 impl LiRaNet {
+    /// The dense network's convolutions (for the native CPU path).
+    pub(crate) fn parts(&self) -> DenseParts<'_> {
+        fn c3(v: &[ConvRelu]) -> [&Conv2d; 3] {
+            [&v[0].conv, &v[1].conv, &v[2].conv]
+        }
+        DenseParts {
+            lidar: c3(&self.lidar),
+            map: c3(&self.map),
+            radar_down: self.radar_down.iter().map(|c| &c.conv).collect(),
+            block1: self.block1.parts(),
+            down2: &self.down2.conv,
+            block2: self.block2.parts(),
+            down3: &self.down3.conv,
+            block3: self.block3.parts(),
+            lateral: [&self.lateral[0], &self.lateral[1], &self.lateral[2]],
+            det_hidden: &self.det_hidden.conv,
+            det_out: &self.det_out,
+        }
+    }
+
+    /// The radar feature module's output for one frame, channels-first `[R, Hr, Wr]` (`None`
+    /// when the network has no radar or the batch is not one frame).
+    pub fn radar_features(&self, input: &RadarBatch) -> Option<(Vec<f32>, [usize; 3])> {
+        let radar = self.radar.as_ref()?;
+        let t = radar.forward(input);
+        let [b, c, h, w] = t.dims();
+        if b != 1 {
+            return None;
+        }
+        let v = t.into_data().convert::<f32>().try_into_vec::<f32>().ok()?;
+        Some((v, [c, h, w]))
+    }
+
     /// Trajectory modes.
     pub fn modes(&self) -> usize {
         self.modes

@@ -24,10 +24,11 @@ impl LiRaNetConfig {
 }
 
 /// The part of a runtime config a trained model depends on (grids, history, association,
-/// prediction), as JSON; buffer limits, device and name may differ freely.
+/// prediction), as JSON; buffer limits, device, CPU engine, recorder settings, detection
+/// threshold and name may differ freely.
 fn model_relevant(cfg: &RuntimeConfig) -> serde_json::Value {
     let mut v = serde_json::to_value(cfg).expect("config serialises");
-    for k in ["name", "device", "buffer", "detection"] {
+    for k in ["name", "device", "cpu_engine", "buffer", "detection", "recording"] {
         v.as_object_mut().unwrap().remove(k);
     }
     for (section, keys) in [
@@ -233,6 +234,8 @@ mod tests {
         let mut same = cfg.clone();
         same.buffer.max_poses = 100;
         same.lidar.max_points_per_sweep = 10;
+        same.recording.queue_mib = 64;
+        same.cpu_engine = crate::config::CpuEngine::Burn;
         assert!(load(&p, &same, &d).is_ok());
         // Radar off: the network inputs differ (and the config's radar.enabled).
         let mut off = cfg.clone();

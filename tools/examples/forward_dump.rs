@@ -67,6 +67,10 @@ struct Args {
     /// Time only; write timings.json but no dump.
     #[arg(long)]
     time_only: bool,
+    /// The dense forward's engine: `native` (the runtime's default on the CPU: channels-last
+    /// layers, radar MLPs on burn) or `burn` (burn-flex for every layer).
+    #[arg(long, default_value = "native", value_parser = ["native", "burn"])]
+    engine: String,
 }
 
 fn percentile(sorted: &[f64], q: f64) -> f64 {
@@ -169,11 +173,24 @@ fn main() {
     let batch = liranet::model::input::batch(&[&inputs], &device);
     let batch_ms = tb.elapsed().as_secs_f64() * 1e3;
 
-    // The dense forward, timed.
-    let forward = || {
-        let (det, feats) = net.forward(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone());
-        let v = det.clone().into_data();
-        (det, feats, v)
+    // The dense forward, timed: what Pipeline::run does before decoding, on either engine.
+    let native = (args.engine == "native").then(|| liranet::model::native::NativeDense::new(&net).expect("every layer has a native kernel"));
+    let forward = || match &native {
+        Some(n) => {
+            let radar = batch.radar.as_ref().and_then(|rb| net.radar_features(rb));
+            let (l, m) = (&inputs.lidar, &inputs.map);
+            let out = n.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)));
+            let (h, w) = (out.det.h, out.det.w);
+            let det = Tensor::<4>::from_data(TensorData::new(out.det.to_chw(), [1, out.det.c, h, w]), &device);
+            let feats = Tensor::<4>::from_data(TensorData::new(out.features.to_chw(), [1, out.features.c, h, w]), &device);
+            let v = det.clone().into_data();
+            (det, feats, v)
+        }
+        None => {
+            let (det, feats) = net.forward(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone());
+            let v = det.clone().into_data();
+            (det, feats, v)
+        }
     };
     for _ in 0..args.warmup {
         std::hint::black_box(forward());
@@ -190,9 +207,11 @@ fn main() {
     let (p50, p99) = (percentile(&ms, 0.5), percentile(&ms, 0.99));
     let mean = ms.iter().sum::<f64>() / ms.len() as f64;
     let dims = cfg.dims();
+    let impl_name = if native.is_some() { "liranet (native channels-last)" } else { "liranet (burn-flex)" };
     let timings = json!({
-        "impl": "liranet (burn-flex)",
-        "device": "cpu (burn flex)",
+        "impl": impl_name,
+        "device": "cpu",
+        "engine": args.engine,
         "rayon_threads": rayon::current_num_threads(),
         "warmup": args.warmup,
         "iters": args.iters,
@@ -206,7 +225,7 @@ fn main() {
         "gflop": net_cfg.flops([dims.height, dims.width], [dims.radar_height, dims.radar_width], cfg.radar.neighbors, 0) as f64 / 1e9,
     });
     std::fs::write(args.out.join("timings.json"), serde_json::to_string_pretty(&timings).unwrap() + "\n").expect("write timings");
-    println!("liranet dense forward ({} threads): median {p50:.2} ms, p99 {p99:.2} ms over {} iterations ({} warm-up); batch upload {batch_ms:.2} ms", rayon::current_num_threads(), args.iters, args.warmup);
+    println!("liranet dense forward, {} engine ({} threads): median {p50:.2} ms, p99 {p99:.2} ms over {} iterations ({} warm-up); batch upload {batch_ms:.2} ms", args.engine, rayon::current_num_threads(), args.iters, args.warmup);
     if args.time_only {
         return;
     }

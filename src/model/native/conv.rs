@@ -1,0 +1,408 @@
+//! Channels-last (NHWC, batch 1) activations and the layers of the dense network on them: 2D
+//! convolution as a tiled im2col + gemm with bias and ReLU fused into the tile's pass, nearest
+//! up-sampling into a channel slice, and layout conversion at the edges.
+//!
+//! Every layer writes into a *channel slice* of its destination (pixel stride `ldc`, first
+//! channel `off`), so the concatenations of the network cost nothing: the branches write straight
+//! into their part of the concatenated tensor.
+
+use rayon::prelude::*;
+
+use burn::nn::PaddingConfig2d;
+use burn::nn::conv::Conv2d;
+
+use super::gemm::gemm;
+
+/// Target size of one thread's im2col tile, floats (≈ 512 KiB: it stays in L2 between being
+/// written and being packed by the gemm).
+const TILE_FLOATS: usize = 128 * 1024;
+
+thread_local! {
+    /// Each thread's im2col tile, kept between layers and runs (at most [`TILE_FLOATS`] floats,
+    /// or one output row's worth when a row is larger).
+    static COL: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// `f(i, chunk)` over the `len`-float chunks of `data`, on rayon's threads (measured: running
+/// the small passes on the calling thread instead was slower, the pool being awake anyway).
+fn for_chunks(data: &mut [f32], len: usize, f: impl Fn(usize, &mut [f32]) + Sync + Send) {
+    data.par_chunks_mut(len).enumerate().for_each(|(i, c)| f(i, c));
+}
+
+/// An owned channels-last activation `[h, w, c]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Act {
+    /// Rows.
+    pub h: usize,
+    /// Columns.
+    pub w: usize,
+    /// Channels (the pixel stride).
+    pub c: usize,
+    /// `[h, w, c]` row-major.
+    pub data: Vec<f32>,
+}
+
+/// A read-only channel slice of an activation: pixel `(y, x)` channel `i` is at
+/// `data[(y·w + x)·stride + off + i]`.
+#[derive(Debug, Clone, Copy)]
+pub struct View<'a> {
+    /// The whole activation's buffer.
+    pub data: &'a [f32],
+    /// Rows.
+    pub h: usize,
+    /// Columns.
+    pub w: usize,
+    /// Floats between neighbouring pixels.
+    pub stride: usize,
+    /// First channel of the slice.
+    pub off: usize,
+    /// Channels in the slice.
+    pub c: usize,
+}
+
+impl Act {
+    /// Zeros `[h, w, c]`.
+    pub fn zeros(h: usize, w: usize, c: usize) -> Act {
+        Act { h, w, c, data: vec![0.0; h * w * c] }
+    }
+
+    /// The whole activation.
+    pub fn view(&self) -> View<'_> {
+        View { data: &self.data, h: self.h, w: self.w, stride: self.c, off: 0, c: self.c }
+    }
+
+    /// Channels `off .. off + c`.
+    pub fn slice(&self, off: usize, c: usize) -> View<'_> {
+        assert!(off + c <= self.c, "channel slice {off}+{c} of {}", self.c);
+        View { data: &self.data, h: self.h, w: self.w, stride: self.c, off, c }
+    }
+
+    /// From channels-first `[c, h, w]`.
+    pub fn from_chw(data: &[f32], c: usize, h: usize, w: usize) -> Act {
+        assert_eq!(data.len(), c * h * w, "CHW buffer of {} floats for [{c}, {h}, {w}]", data.len());
+        let mut out = vec![0.0; h * w * c];
+        if c > 0 && w > 0 {
+            for_chunks(&mut out, w * c, |y, row| {
+                for ch in 0..c {
+                    let src = &data[(ch * h + y) * w..(ch * h + y + 1) * w];
+                    for (x, v) in src.iter().enumerate() {
+                        row[x * c + ch] = *v;
+                    }
+                }
+            });
+        }
+        Act { h, w, c, data: out }
+    }
+
+    /// To channels-first `[c, h, w]`.
+    pub fn to_chw(&self) -> Vec<f32> {
+        let (h, w, c) = (self.h, self.w, self.c);
+        let mut out = vec![0.0; c * h * w];
+        if h > 0 && w > 0 {
+            for_chunks(&mut out, h * w, |ch, plane| {
+                for (p, v) in plane.iter_mut().enumerate() {
+                    *v = self.data[p * c + ch];
+                }
+            });
+        }
+        out
+    }
+}
+
+/// Nearest source index for each output index: burn-flex's own rule (`floor(o · in / out)` in
+/// f64, clamped), so that the two paths pick the same pixels.
+fn nearest_map(input: usize, output: usize) -> Vec<usize> {
+    let ratio = input as f64 / output as f64;
+    (0..output).map(|o| ((o as f64 * ratio).floor() as usize).min(input - 1)).collect()
+}
+
+/// Nearest up- (or down-) sampling of `src` to `[h, w]`, written into channels `off .. off +
+/// src.c` of `dst` (pixel stride `ldc`).
+pub fn resize_into(src: View<'_>, h: usize, w: usize, dst: &mut [f32], ldc: usize, off: usize) {
+    assert!(off + src.c <= ldc && dst.len() >= h * w * ldc, "resize_into: destination too small");
+    if h == 0 || w == 0 || src.c == 0 {
+        return;
+    }
+    let (my, mx) = (nearest_map(src.h, h), nearest_map(src.w, w));
+    for_chunks(&mut dst[..h * w * ldc], w * ldc, |y, row| {
+        let sy = my[y];
+        for (x, &sx) in mx.iter().enumerate() {
+            let s = (sy * src.w + sx) * src.stride + src.off;
+            row[x * ldc + off..x * ldc + off + src.c].copy_from_slice(&src.data[s..s + src.c]);
+        }
+    });
+}
+
+/// `dst += nearest(src)` over the whole of `dst` (same channel count).
+pub fn add_resized(dst: &mut Act, src: &Act) {
+    assert_eq!(dst.c, src.c, "add_resized: channel counts differ");
+    let (h, w, c) = (dst.h, dst.w, dst.c);
+    if h == 0 || w == 0 || c == 0 {
+        return;
+    }
+    let (my, mx) = (nearest_map(src.h, h), nearest_map(src.w, w));
+    for_chunks(&mut dst.data, w * c, |y, row| {
+        let sy = my[y];
+        for (x, &sx) in mx.iter().enumerate() {
+            let s = &src.data[(sy * src.w + sx) * c..(sy * src.w + sx + 1) * c];
+            for (d, v) in row[x * c..(x + 1) * c].iter_mut().zip(s) {
+                *d += *v;
+            }
+        }
+    });
+}
+
+/// ReLU in place (burn's: `max(x, 0)`).
+pub fn relu(a: &mut Act) {
+    for_chunks(&mut a.data, 1 << 14, |_, ch| {
+        for v in ch {
+            *v = if *v > 0.0 { *v } else { 0.0 };
+        }
+    });
+}
+
+/// A 2D convolution (square kernel, symmetric zero padding, no dilation or groups) with its
+/// weights laid out for the gemm: `w[((ky·k + kx)·cin + ci)·cout + co]`, the im2col order.
+#[derive(Debug, Clone)]
+pub struct ConvLayer {
+    /// Input channels.
+    pub cin: usize,
+    /// Output channels.
+    pub cout: usize,
+    /// Kernel side.
+    pub k: usize,
+    /// Stride (both axes).
+    pub stride: usize,
+    /// Zero padding (all sides).
+    pub pad: usize,
+    w: Vec<f32>,
+    bias: Vec<f32>,
+}
+
+impl ConvLayer {
+    /// From burn's module; `None` for what this path does not implement (groups, dilation,
+    /// asymmetric kernels, strides or padding).
+    pub fn from_burn(conv: &Conv2d) -> Option<ConvLayer> {
+        let [cout, cin, kh, kw] = conv.weight.val().dims();
+        if kh != kw || conv.groups != 1 || conv.dilation != [1, 1] || conv.stride[0] != conv.stride[1] {
+            return None;
+        }
+        let pad = match conv.padding {
+            PaddingConfig2d::Valid => 0,
+            PaddingConfig2d::Explicit(a, b, c, d) if a == b && b == c && c == d => a,
+            _ => return None,
+        };
+        let k = kh;
+        let src = conv.weight.val().into_data().convert::<f32>().try_into_vec::<f32>().ok()?;
+        let mut w = vec![0.0; k * k * cin * cout];
+        for co in 0..cout {
+            for ci in 0..cin {
+                for ky in 0..k {
+                    for kx in 0..k {
+                        w[((ky * k + kx) * cin + ci) * cout + co] = src[((co * cin + ci) * k + ky) * k + kx];
+                    }
+                }
+            }
+        }
+        let bias = match &conv.bias {
+            Some(b) => b.val().into_data().convert::<f32>().try_into_vec::<f32>().ok()?,
+            None => vec![0.0; cout],
+        };
+        Some(ConvLayer { cin, cout, k, stride: conv.stride[0], pad, w, bias })
+    }
+
+    /// Output size for an `[h, w]` input.
+    pub fn out_hw(&self, h: usize, w: usize) -> (usize, usize) {
+        ((h + 2 * self.pad - self.k) / self.stride + 1, (w + 2 * self.pad - self.k) / self.stride + 1)
+    }
+
+    /// Into a new activation `[oh, ow, cout]`.
+    pub fn forward(&self, x: View<'_>, relu: bool) -> Act {
+        let (oh, ow) = self.out_hw(x.h, x.w);
+        let mut out = Act { h: oh, w: ow, c: self.cout, data: vec![0.0; oh * ow * self.cout] };
+        self.forward_into(x, &mut out.data, self.cout, 0, relu);
+        out
+    }
+
+    /// Into channels `off .. off + cout` of `dst` (`[oh, ow, ldc]`), bias added and, when `relu`,
+    /// ReLU applied in the same pass. The other channels of `dst` are not touched.
+    pub fn forward_into(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
+        assert_eq!(x.c, self.cin, "conv: input has {} channels, the layer takes {}", x.c, self.cin);
+        let (oh, ow) = self.out_hw(x.h, x.w);
+        assert!(off + self.cout <= ldc && dst.len() >= oh * ow * ldc, "conv: destination too small");
+        let m = oh * ow;
+        if m == 0 {
+            return;
+        }
+        let kk = self.k * self.k * self.cin;
+        let direct = self.k == 1 && self.stride == 1 && self.pad == 0;
+        // Tiles of whole output rows, about TILE_FLOATS of im2col each, and at least one tile per
+        // thread when there are enough rows.
+        let threads = rayon::current_num_threads().max(1);
+        let by_cache = (TILE_FLOATS / (ow * kk.max(1))).max(1);
+        let by_threads = oh.div_ceil(threads).max(1);
+        let rows = by_cache.min(by_threads);
+        let n = self.cout;
+        let dst = &mut dst[..m * ldc];
+        let bias = &self.bias[..n];
+        let post = |c: &mut [f32], pixels: usize| {
+            for px in c.chunks_exact_mut(ldc).take(pixels) {
+                let row = &mut px[off..off + n];
+                if relu {
+                    for (v, b) in row.iter_mut().zip(bias) {
+                        let x = *v + *b;
+                        *v = if x > 0.0 { x } else { 0.0 };
+                    }
+                } else {
+                    for (v, b) in row.iter_mut().zip(bias) {
+                        *v += *b;
+                    }
+                }
+            }
+        };
+        if direct {
+            dst.par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
+                let pixels = c.len() / ldc;
+                let p0 = t * rows * ow;
+                let a = &x.data[p0 * x.stride + x.off..];
+                gemm(pixels, kk, n, a, x.stride, &self.w, &mut c[off..], ldc);
+                post(c, pixels);
+            });
+            return;
+        }
+        dst.par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
+            let pixels = c.len() / ldc;
+            let y0 = t * rows;
+            COL.with_borrow_mut(|col| {
+                // Every element of the tile is written by im2col: the thread's buffer only grows.
+                if col.len() < pixels * kk {
+                    col.resize(pixels * kk, 0.0);
+                }
+                let col = &mut col[..pixels * kk];
+                self.im2col(x, y0, pixels / ow, ow, col);
+                gemm(pixels, kk, n, col, kk, &self.w, &mut c[off..], ldc);
+            });
+            post(c, pixels);
+        });
+    }
+
+    /// The im2col rows of output rows `y0 .. y0 + rows` (each `ow` pixels) into `col`
+    /// (`[rows·ow, k·k·cin]`, zeros where the kernel reaches into the padding).
+    fn im2col(&self, x: View<'_>, y0: usize, rows: usize, ow: usize, col: &mut [f32]) {
+        let (k, s, p, cin) = (self.k, self.stride, self.pad, self.cin);
+        let kk = k * k * cin;
+        // A kernel row's k taps are k neighbouring input pixels: one contiguous run of k·cin
+        // floats when the view is dense (its pixels hold only its channels).
+        let dense = x.stride == cin && x.off == 0;
+        for (r, tile_row) in col.chunks_exact_mut(ow * kk).take(rows).enumerate() {
+            let oy = y0 + r;
+            for (ox, dst) in tile_row.chunks_exact_mut(kk).enumerate() {
+                let ix0 = (ox * s) as isize - p as isize;
+                let inside_x = ix0 >= 0 && ix0 as usize + k <= x.w;
+                for (ky, drow) in dst.chunks_exact_mut(k * cin).enumerate() {
+                    let iy = (oy * s + ky) as isize - p as isize;
+                    if iy < 0 || iy as usize >= x.h {
+                        drow.fill(0.0);
+                        continue;
+                    }
+                    let base = iy as usize * x.w;
+                    if dense && inside_x {
+                        let at = (base + ix0 as usize) * cin;
+                        drow.copy_from_slice(&x.data[at..at + k * cin]);
+                        continue;
+                    }
+                    for (kx, d) in drow.chunks_exact_mut(cin).enumerate() {
+                        let ix = ix0 + kx as isize;
+                        if ix < 0 || ix as usize >= x.w {
+                            d.fill(0.0);
+                        } else {
+                            let at = (base + ix as usize) * x.stride + x.off;
+                            d.copy_from_slice(&x.data[at..at + cin]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::nn::conv::Conv2dConfig;
+    use burn::prelude::*;
+    use burn::tensor::module::interpolate;
+    use burn::tensor::ops::{InterpolateMode, InterpolateOptions};
+
+    fn rand(n: usize, seed: u64) -> Vec<f32> {
+        let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (0..n)
+            .map(|_| {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((s >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    fn burn_chw(t: Tensor<4>) -> Vec<f32> {
+        t.into_data().convert::<f32>().try_into_vec::<f32>().unwrap()
+    }
+
+    /// Each kind of convolution the network has (3×3 stride 1 and 2, 1×1), on odd sizes, equals
+    /// burn's within 1e-5 — bias, ReLU and the write into a channel slice included, the other
+    /// channels untouched.
+    #[test]
+    fn convolutions_equal_burns() {
+        let d = Device::flex();
+        for &(cin, cout, k, s, h, w) in &[(5, 7, 3, 1, 13, 11), (30, 32, 3, 2, 24, 21), (12, 9, 1, 1, 7, 10), (3, 8, 3, 2, 9, 9), (16, 24, 3, 1, 1, 1)] {
+            let p = k / 2;
+            let conv = Conv2dConfig::new([cin, cout], [k, k]).with_stride([s, s]).with_padding(PaddingConfig2d::Explicit(p, p, p, p)).init(&d);
+            let input = rand(cin * h * w, (cin * 31 + k) as u64);
+            let x = Tensor::<4>::from_data(TensorData::new(input.clone(), [1, cin, h, w]), &d);
+            let want = burn_chw(burn::tensor::activation::relu(conv.forward(x)));
+            let layer = ConvLayer::from_burn(&conv).unwrap();
+            let xa = Act::from_chw(&input, cin, h, w);
+            let (oh, ow) = layer.out_hw(h, w);
+            let ldc = cout + 5;
+            let mut dst = vec![-7.0f32; oh * ow * ldc];
+            layer.forward_into(xa.view(), &mut dst, ldc, 3, true);
+            let got = Act { h: oh, w: ow, c: ldc, data: dst.clone() };
+            let chw = got.to_chw();
+            for co in 0..cout {
+                for i in 0..oh * ow {
+                    let (g, e) = (chw[(co + 3) * oh * ow + i], want[co * oh * ow + i]);
+                    assert!((g - e).abs() <= 1e-5, "({cin},{cout},{k},{s}) channel {co} pixel {i}: {g} vs {e}");
+                }
+            }
+            for px in 0..oh * ow {
+                for ch in (0..3).chain(cout + 3..ldc) {
+                    assert_eq!(dst[px * ldc + ch], -7.0, "channel {ch} outside the slice was written");
+                }
+            }
+        }
+    }
+
+    /// Nearest resizing picks the pixels burn picks (exactly), for the network's factors and odd
+    /// ones.
+    #[test]
+    fn resizing_equals_burns_nearest() {
+        let d = Device::flex();
+        for &(c, h, w, oh, ow) in &[(4, 13, 13, 25, 25), (3, 7, 7, 25, 25), (2, 50, 50, 100, 100), (5, 6, 9, 13, 20)] {
+            let input = rand(c * h * w, (h * 7 + ow) as u64);
+            let x = Tensor::<4>::from_data(TensorData::new(input.clone(), [1, c, h, w]), &d);
+            let want = burn_chw(interpolate(x, InterpolateOptions::new(InterpolateMode::Nearest).with_output_size([oh, ow])));
+            let a = Act::from_chw(&input, c, h, w);
+            let mut dst = vec![0.0; oh * ow * c];
+            resize_into(a.view(), oh, ow, &mut dst, c, 0);
+            assert_eq!(Act { h: oh, w: ow, c, data: dst }.to_chw(), want, "[{c},{h},{w}] -> [{oh},{ow}]");
+        }
+    }
+
+    #[test]
+    fn layout_round_trip() {
+        let v = rand(3 * 5 * 7, 1);
+        let a = Act::from_chw(&v, 3, 5, 7);
+        assert_eq!(a.data[(2 * 7 + 4) * 3 + 1], v[(5 + 2) * 7 + 4], "pixel (2, 4) channel 1");
+        assert_eq!(a.to_chw(), v);
+    }
+}

@@ -1,0 +1,266 @@
+//! The native CPU path of the dense network (issue 12): the same layers as
+//! [`super::network::LiRaNet::forward`], on channels-last activations, with the weights copied out
+//! of the burn module once and laid out for the gemm.
+//!
+//! Why: burn-flex makes every convolution's input contiguous NCHW, copies it to NHWC, runs im2col
+//! and a gemm and scatters the result back to NCHW — per layer (docs/PROFILE.md: the copies,
+//! im2col and allocations were half the forward). Here activations stay NHWC from the inputs to
+//! the outputs, im2col is tiled so that each tile is packed by the gemm while still in cache,
+//! bias and ReLU run in the tile's own pass, the branches of each concatenation write straight
+//! into their channel slice, and nearest up-sampling writes into its slice too. The gemm is
+//! `matrixmultiply`'s (through nalgebra's strided views: no `unsafe` here), rows split across
+//! rayon's threads.
+//!
+//! burn stays the reference (the tests hold this path within 1e-5 of it), the training path, the
+//! GPU path, and the radar MLPs and trajectory header, which run on burn either way. The config's
+//! `cpu_engine` picks the path for `device: cpu` (`native`, the default, or `burn`).
+
+mod conv;
+mod gemm;
+
+pub use conv::{Act, ConvLayer, View};
+
+use conv::{add_resized, relu, resize_into};
+
+use super::network::LiRaNet;
+
+/// Conv + ReLU, or a plain conv.
+#[derive(Debug, Clone)]
+struct Layer {
+    conv: ConvLayer,
+    relu: bool,
+}
+
+impl Layer {
+    fn out_hw(&self, h: usize, w: usize) -> (usize, usize) {
+        self.conv.out_hw(h, w)
+    }
+    fn forward(&self, x: View<'_>) -> Act {
+        self.conv.forward(x, self.relu)
+    }
+    fn forward_into(&self, x: View<'_>, dst: &mut Act, off: usize) {
+        let ldc = dst.c;
+        self.conv.forward_into(x, &mut dst.data, ldc, off, self.relu);
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Block {
+    b1: Layer,
+    b2: Layer,
+    b4a: Layer,
+    b4b: Option<Layer>,
+    fuse: Layer,
+    branch: usize,
+}
+
+impl Block {
+    /// The block on its three inputs (the same view three times but for block 1), at `x1`'s size.
+    fn forward(&self, x1: View<'_>, x2: View<'_>, x4: View<'_>) -> Act {
+        let (h, w) = self.b1.out_hw(x1.h, x1.w);
+        let b = self.branch;
+        let mut cat = Act::zeros(h, w, 3 * b);
+        self.b1.forward_into(x1, &mut cat, 0);
+        let branch_into = |layers: &[&Layer], x: View<'_>, cat: &mut Act, off: usize| {
+            // Straight into the slice when no resizing is needed; else through a temporary.
+            let mut t: Option<Act> = None;
+            for (i, l) in layers.iter().enumerate() {
+                let input = t.as_ref().map_or(x, |a| a.view());
+                let last = i + 1 == layers.len();
+                if last && l.out_hw(input.h, input.w) == (h, w) {
+                    l.forward_into(input, cat, off);
+                    return;
+                }
+                t = Some(l.forward(input));
+            }
+            let t = t.expect("at least one layer");
+            let ldc = cat.c;
+            resize_into(t.view(), h, w, &mut cat.data, ldc, off);
+        };
+        branch_into(&[&self.b2], x2, &mut cat, b);
+        match &self.b4b {
+            Some(l) => branch_into(&[&self.b4a, l], x4, &mut cat, 2 * b),
+            None => branch_into(&[&self.b4a], x4, &mut cat, 2 * b),
+        }
+        self.fuse.forward(cat.view())
+    }
+}
+
+/// The dense network's weights in the native layout.
+#[derive(Debug, Clone)]
+pub struct NativeDense {
+    lidar: [Layer; 3],
+    map: [Layer; 3],
+    radar_down: Vec<Layer>,
+    block1: Block,
+    down2: Layer,
+    block2: Block,
+    down3: Layer,
+    block3: Block,
+    lateral: [Layer; 3],
+    det_hidden: Layer,
+    det_out: Layer,
+    radar_channels: usize,
+}
+
+/// The dense network's outputs, channels-last.
+#[derive(Debug, Clone)]
+pub struct DenseOutput {
+    /// `[h/2, w/2, 7]`: the detection map.
+    pub det: Act,
+    /// `[h/2, w/2, F]`: the backbone features the trajectory header crops.
+    pub features: Act,
+}
+
+impl NativeDense {
+    /// Copies the weights out of `net`; `None` when a layer is of a kind this path does not
+    /// implement (then the caller keeps burn's path).
+    pub fn new(net: &LiRaNet) -> Option<NativeDense> {
+        let p = net.parts();
+        let layer = |c: &burn::nn::conv::Conv2d, relu: bool| Some(Layer { conv: ConvLayer::from_burn(c)?, relu });
+        let three = |v: [&burn::nn::conv::Conv2d; 3], relu: bool| -> Option<[Layer; 3]> { Some([layer(v[0], relu)?, layer(v[1], relu)?, layer(v[2], relu)?]) };
+        let block = |b: super::network::InceptionParts<'_>| -> Option<Block> {
+            Some(Block {
+                b1: layer(b.b1, true)?,
+                b2: layer(b.b2, true)?,
+                b4a: layer(b.b4a, true)?,
+                b4b: match b.b4b {
+                    Some(c) => Some(layer(c, true)?),
+                    None => None,
+                },
+                fuse: layer(b.fuse, true)?,
+                branch: b.b1.weight.val().dims()[0],
+            })
+        };
+        let radar_down = p.radar_down.iter().map(|c| layer(*c, true)).collect::<Option<Vec<_>>>()?;
+        let radar_channels = radar_down.first().map_or(0, |l| l.conv.cin);
+        Some(NativeDense {
+            lidar: three(p.lidar, true)?,
+            map: three(p.map, true)?,
+            radar_down,
+            block1: block(p.block1)?,
+            down2: layer(p.down2, true)?,
+            block2: block(p.block2)?,
+            down3: layer(p.down3, true)?,
+            block3: block(p.block3)?,
+            lateral: three(p.lateral, false)?,
+            det_hidden: layer(p.det_hidden, true)?,
+            det_out: layer(p.det_out, false)?,
+            radar_channels,
+        })
+    }
+
+    /// Radar feature channels the network takes (0 without radar).
+    pub fn radar_channels(&self) -> usize {
+        self.radar_channels
+    }
+
+    /// The dense forward of [`LiRaNet::forward`] for one frame: `lidar` `[L·Z, h, w]` and `map`
+    /// `[C, h, w]` channels-first (as the features stage makes them), `radar` the radar feature
+    /// module's output `[R, hr, wr]` channels-first (`None` without radar).
+    pub fn forward(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: Option<(&[f32], [usize; 3])>) -> DenseOutput {
+        let xl = Act::from_chw(lidar, lidar_chw[0], lidar_chw[1], lidar_chw[2]);
+        let xm = Act::from_chw(map, map_chw[0], map_chw[1], map_chw[2]);
+        let r = if radar.is_some() { self.radar_channels } else { 0 };
+        let (l1c, l2c, l3c) = (self.lidar[0].conv.cout, self.lidar[1].conv.cout, self.lidar[2].conv.cout);
+        let (m1c, m2c, m3c) = (self.map[0].conv.cout, self.map[1].conv.cout, self.map[2].conv.cout);
+        // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
+        let (h1, w1) = self.lidar[0].out_hw(xl.h, xl.w);
+        let mut x1 = Act::zeros(h1, w1, l1c + m1c + r);
+        self.lidar[0].forward_into(xl.view(), &mut x1, 0);
+        self.map[0].forward_into(xm.view(), &mut x1, l1c);
+        if let Some((data, [rc, rh, rw])) = radar {
+            let ra = Act::from_chw(data, rc, rh, rw);
+            let ldc = x1.c;
+            resize_into(ra.view(), h1, w1, &mut x1.data, ldc, l1c + m1c);
+        }
+        let (h2, w2) = self.lidar[1].out_hw(h1, w1);
+        let mut x2 = Act::zeros(h2, w2, l2c + m2c + r);
+        self.lidar[1].forward_into(x1.slice(0, l1c), &mut x2, 0);
+        self.map[1].forward_into(x1.slice(l1c, m1c), &mut x2, l2c);
+        if r > 0 {
+            self.radar_down[0].forward_into(x1.slice(l1c + m1c, r), &mut x2, l2c + m2c);
+        }
+        let (h3, w3) = self.lidar[2].out_hw(h2, w2);
+        let mut x3 = Act::zeros(h3, w3, l3c + m3c + r);
+        self.lidar[2].forward_into(x2.slice(0, l2c), &mut x3, 0);
+        self.map[2].forward_into(x2.slice(l2c, m2c), &mut x3, l3c);
+        if r > 0 {
+            self.radar_down[1].forward_into(x2.slice(l2c + m2c, r), &mut x3, l3c + m3c);
+        }
+        drop((xl, xm));
+        let b1 = self.block1.forward(x1.view(), x2.view(), x3.view());
+        drop((x1, x2, x3));
+        let d2 = self.down2.forward(b1.view());
+        let b2 = self.block2.forward(d2.view(), d2.view(), d2.view());
+        drop(d2);
+        let d3 = self.down3.forward(b2.view());
+        let b3 = self.block3.forward(d3.view(), d3.view(), d3.view());
+        drop(d3);
+        // Feature pyramid: p2 = lateral2(b2) + up(lateral3(b3)); p1 = relu(lateral1(b1) + up(p2)).
+        let p3 = self.lateral[2].forward(b3.view());
+        let mut p2 = self.lateral[1].forward(b2.view());
+        add_resized(&mut p2, &p3);
+        let mut p1 = self.lateral[0].forward(b1.view());
+        add_resized(&mut p1, &p2);
+        relu(&mut p1);
+        let hidden = self.det_hidden.forward(p1.view());
+        let det = self.det_out.forward(hidden.view());
+        DenseOutput { det, features: p1 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::network::LiRaNetConfig;
+    use burn::prelude::*;
+
+    fn rand(n: usize, seed: u64, scale: f32) -> Vec<f32> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((s >> 40) as f32 / (1u64 << 24) as f32) * scale
+            })
+            .collect()
+    }
+
+    fn max_diff(a: &[f32], b: &[f32]) -> f32 {
+        assert_eq!(a.len(), b.len());
+        a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
+    }
+
+    /// The whole dense network, with and without radar, on odd grid sizes (every up-sampling then
+    /// has to pick burn's pixels): detection map and features within 1e-5 of burn's forward.
+    #[test]
+    fn dense_forward_equals_burns() {
+        let d = Device::flex();
+        for radar in [0usize, 3] {
+            let cfg = LiRaNetConfig::new(10, 3, radar).with_lidar_stem([8, 12, 16]).with_map_stem(4).with_blocks([8, 12, 16]).with_branch(6).with_features(8).with_radar_channels(4).with_radar_spatial(8);
+            let net = cfg.init(&d);
+            let native = NativeDense::new(&net).expect("every layer is native");
+            let (h, w) = (42, 38);
+            let lidar = rand(10 * h * w, 1, 1.0);
+            let map = rand(3 * h * w, 2, 1.0);
+            let lt = Tensor::<4>::from_data(TensorData::new(lidar.clone(), [1, 10, h, w]), &d);
+            let mt = Tensor::<4>::from_data(TensorData::new(map.clone(), [1, 3, h, w]), &d);
+            let mut slots = crate::model::input::RadarSlots::new(1, radar, h / 2, w / 2);
+            if radar > 0 {
+                for cell in [0, 5, 77, 300, 398] {
+                    slots.push(0, cell % radar, cell, &[10.0, -4.0, 3.0, 5.0, -2.5, 1.0, 0.2]);
+                }
+            }
+            let rb = slots.into_batch(&d);
+            let (det, feats) = net.forward(lt, (radar > 0).then_some(&rb), mt);
+            let want_det = det.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
+            let want_feats = feats.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
+            let radar_out = net.radar_features(&rb);
+            let radar_in = radar_out.as_ref().map(|(v, s)| (v.as_slice(), *s));
+            let out = native.forward(&lidar, [10, h, w], &map, [3, h, w], if radar > 0 { radar_in } else { None });
+            let (dd, df) = (max_diff(&out.det.to_chw(), &want_det), max_diff(&out.features.to_chw(), &want_feats));
+            assert!(dd <= 1e-5 && df <= 1e-5, "radar {radar}: detection map differs by {dd}, features by {df}");
+            assert!(want_det.iter().any(|v| v.abs() > 1e-3), "a network that outputs zeros tests nothing");
+        }
+    }
+}
