@@ -31,8 +31,8 @@ pub enum DeviceKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum CpuEngine {
-    /// The native channels-last path (`model::native`): the same layers and weights, equal to
-    /// burn's within 1e-5, several times faster on the CPU.
+    /// The native channels-last path (`model::native`): the dense layers and the trajectory
+    /// header on the same weights, equal to burn's within 1e-5, faster on the CPU (BENCHMARKS.md).
     #[default]
     Native,
     /// burn's `flex` backend for every layer (the reference).

@@ -458,31 +458,31 @@ impl Pipeline {
     fn infer(&self, model: &Model, t_ref: i64, inputs: BevInputs) -> Result<RunOutput> {
         let t0 = Instant::now();
         let cfg = &self.cfg;
-        let (det, feats, h, w) = match &model.native {
+        let res = 2.0 * cfg.lidar.resolution_m;
+        let dcfg = *read(&self.decode);
+        let extent_of = |h: usize, w: usize| GridExtent { x_min: cfg.lidar.x_min, x_max: cfg.lidar.x_min + w as f64 * res, y_min: cfg.lidar.y_min, y_max: cfg.lidar.y_min + h as f64 * res };
+        let rois_of = |boxes: &[(crate::decode::BevBox, f64)]| -> Vec<Roi> { boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect() };
+        let (boxes, wp, logits) = match &model.native {
             Some(native) => {
-                // Radar MLPs on burn (sparse slots), the dense layers native, channels-last.
+                // Radar MLPs on burn (sparse slots); the dense layers and the trajectory header
+                // native, channels-last.
                 let radar = crate::model::input::radar_batch(&[&inputs], &model.device).and_then(|rb| model.net.radar_features(&rb));
                 let (l, m) = (&inputs.lidar, &inputs.map);
                 let out = native.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)));
-                let (h, w, f) = (out.features.h, out.features.w, out.features.c);
-                let feats = burn::prelude::Tensor::<4>::from_data(burn::prelude::TensorData::new(out.features.to_chw(), [1, f, h, w]), &model.device);
-                (out.det.to_chw(), feats, h, w)
+                let (h, w) = (out.det.h, out.det.w);
+                let boxes = decode_boxes(&out.det.to_chw(), h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
+                let traj = native.header().forward(&out.features, extent_of(h, w), &rois_of(&boxes));
+                (boxes, traj.waypoints, traj.mode_logits)
             }
             None => {
                 let batch = crate::model::input::batch(&[&inputs], &model.device);
                 let (det, feats) = model.net.forward(batch.lidar, batch.radar.as_ref(), batch.map);
                 let [_, _, h, w] = det.dims();
-                (to_vec(det)?, feats, h, w)
+                let boxes = decode_boxes(&to_vec(det)?, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
+                let traj = model.net.trajectories(feats, extent_of(h, w), &rois_of(&boxes));
+                (boxes, to_vec(traj.waypoints)?, to_vec(traj.mode_logits)?)
             }
         };
-        let res = 2.0 * cfg.lidar.resolution_m;
-        let dcfg = *read(&self.decode);
-        let boxes = decode_boxes(&det, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
-        let extent = GridExtent { x_min: cfg.lidar.x_min, x_max: cfg.lidar.x_min + w as f64 * res, y_min: cfg.lidar.y_min, y_max: cfg.lidar.y_min + h as f64 * res };
-        let rois: Vec<Roi> = boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect();
-        let traj = model.net.trajectories(feats, extent, &rois);
-        let wp = to_vec(traj.waypoints)?;
-        let logits = to_vec(traj.mode_logits)?;
         let t1 = Instant::now();
         let detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s, model.net_cfg.scale_calibration.unwrap_or([1.0, 1.0]));
         let t2 = Instant::now();

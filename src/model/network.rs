@@ -248,6 +248,19 @@ pub(crate) struct DenseParts<'a> {
     pub det_out: &'a Conv2d,
 }
 
+/// The trajectory header's layers, for the native CPU path.
+pub(crate) struct HeaderParts<'a> {
+    pub c1: &'a Conv2d,
+    pub c2: &'a Conv2d,
+    pub fc: &'a Linear,
+    pub out: &'a Linear,
+    pub anchors: Option<Tensor<3>>,
+    pub modes: usize,
+    pub waypoints: usize,
+    pub roi_size_m: f64,
+    pub roi_samples: usize,
+}
+
 impl Inception {
     fn parts(&self) -> InceptionParts<'_> {
         InceptionParts { b1: &self.b1.conv, b2: &self.b2.conv, b4a: &self.b4a.conv, b4b: self.b4b.as_ref().map(|c| &c.conv), fuse: &self.fuse }
@@ -378,6 +391,21 @@ impl LiRaNet {
             lateral: [&self.lateral[0], &self.lateral[1], &self.lateral[2]],
             det_hidden: &self.det_hidden.conv,
             det_out: &self.det_out,
+        }
+    }
+
+    /// The trajectory header's layers (for the native CPU path).
+    pub(crate) fn header_parts(&self) -> HeaderParts<'_> {
+        HeaderParts {
+            c1: &self.traj_c1.conv,
+            c2: &self.traj_c2.conv,
+            fc: &self.traj_fc,
+            out: &self.traj_out,
+            anchors: self.anchors(),
+            modes: self.modes,
+            waypoints: self.waypoints,
+            roi_size_m: self.roi_size_m,
+            roi_samples: self.roi_samples,
         }
     }
 

@@ -2,7 +2,10 @@
 //! executes behind its handle lookup — on the compact preset with the shipped models, over a
 //! held-out simulated scene streamed at its real rates (lidar 20 Hz, five radars, poses 100 Hz),
 //! one run per 10 Hz frame. Radar on (`models/liranet-compact.safetensors`) and radar off
-//! (`models/liranet-compact-radar-off.safetensors`, the MultiXNet* baseline) on the same frames.
+//! (`models/liranet-compact-radar-off.safetensors`, the MultiXNet* baseline) on the same frames,
+//! on the default CPU engine (`cpu_engine: native`), and radar on with `cpu_engine: burn` (every
+//! layer on burn-flex) for the engines' ratio in the same run. The median of each stage's time
+//! (`RunOutput::timings`) is printed beside the percentiles.
 //!
 //! Criterion reports the mean/median of its samples; every single run is also recorded, and the
 //! per-run p50 / p99 are printed and written to
@@ -11,6 +14,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use liranet::Config;
+use liranet::config::CpuEngine;
 use liranet::pipeline::Pipeline;
 use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
 use std::hint::black_box;
@@ -76,9 +80,16 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("liranet_run_compact");
     g.sample_size(40).measurement_time(Duration::from_secs(12));
     let mut summary = Vec::new();
-    for (name, radar, file) in [("radar_on", true, "liranet-compact.safetensors"), ("radar_off", false, "liranet-compact-radar-off.safetensors")] {
+    let variants = [
+        ("radar_on", true, "liranet-compact.safetensors", CpuEngine::Native),
+        ("radar_off", false, "liranet-compact-radar-off.safetensors", CpuEngine::Native),
+        ("radar_on_burn_engine", true, "liranet-compact.safetensors", CpuEngine::Burn),
+    ];
+    for (name, radar, file, engine) in variants {
         let mut cfg = Config::compact();
         cfg.radar.enabled = radar;
+        cfg.cpu_engine = engine;
+        let mut stages: Vec<[f64; 4]> = Vec::new();
         let mut rp = Replayer::new(&scene, cfg, root.join("models").join(file));
         let mut runs: Vec<f64> = Vec::new();
         g.bench_function(name, |b| {
@@ -89,6 +100,8 @@ fn bench(c: &mut Criterion) {
                     let t0 = Instant::now();
                     let out = rp.pipeline.run(t).expect("run");
                     let dt = t0.elapsed();
+                    let tm = out.timings;
+                    stages.push([tm.buffering_ms, tm.features_ms, tm.network_ms, tm.decode_ms]);
                     black_box(out);
                     total += dt;
                     runs.push(dt.as_secs_f64() * 1e3);
@@ -98,14 +111,37 @@ fn bench(c: &mut Criterion) {
         });
         runs.sort_by(f64::total_cmp);
         let (p50, p99) = (percentile(&runs, 0.5), percentile(&runs, 0.99));
-        println!("liranet_run_compact/{name}: {} runs, p50 {p50:.2} ms, p99 {p99:.2} ms", runs.len());
+        let stage = |i: usize| {
+            let mut v: Vec<f64> = stages.iter().map(|s| s[i]).collect();
+            v.sort_by(f64::total_cmp);
+            percentile(&v, 0.5)
+        };
+        println!(
+            "liranet_run_compact/{name}: {} runs, p50 {p50:.2} ms, p99 {p99:.2} ms; stage medians: buffering {:.2}, features {:.2}, network (dense + trajectory header) {:.2}, decode {:.2} ms",
+            runs.len(),
+            stage(0),
+            stage(1),
+            stage(2),
+            stage(3)
+        );
         let dir = root.join("target/criterion/liranet_run_compact").join(name);
         std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join("percentiles.json"), format!("{{\"runs\": {}, \"p50_ms\": {p50}, \"p99_ms\": {p99}}}\n", runs.len())).unwrap();
+        std::fs::write(
+            dir.join("percentiles.json"),
+            format!(
+                "{{\"runs\": {}, \"p50_ms\": {p50}, \"p99_ms\": {p99}, \"stage_medians_ms\": {{\"buffering\": {}, \"features\": {}, \"network\": {}, \"decode\": {}}}}}\n",
+                runs.len(),
+                stage(0),
+                stage(1),
+                stage(2),
+                stage(3)
+            ),
+        )
+        .unwrap();
         summary.push(p50);
     }
     g.finish();
-    println!("liranet_run_compact: radar on / off p50 ratio {:.3}", summary[0] / summary[1]);
+    println!("liranet_run_compact: radar on / off p50 ratio {:.3}; burn / native engine (radar on) {:.3}", summary[0] / summary[1], summary[2] / summary[0]);
 }
 
 criterion_group!(benches, bench);

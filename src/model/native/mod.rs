@@ -11,14 +11,19 @@
 //! `matrixmultiply`'s (through nalgebra's strided views: no `unsafe` here), rows split across
 //! rayon's threads.
 //!
+//! The trajectory header runs here too ([`NativeHeader`]): rotated bilinear crops of the
+//! channels-last features, the crops' convolutions, the linear layers as gemms.
+//!
 //! burn stays the reference (the tests hold this path within 1e-5 of it), the training path, the
-//! GPU path, and the radar MLPs and trajectory header, which run on burn either way. The config's
+//! GPU path, and the radar MLPs (sparse slots), which run on burn either way. The config's
 //! `cpu_engine` picks the path for `device: cpu` (`native`, the default, or `burn`).
 
 mod conv;
 mod gemm;
+mod header;
 
 pub use conv::{Act, ConvLayer, View};
+pub use header::{HeaderOutput, NativeHeader};
 
 use conv::{add_resized, relu, resize_into};
 
@@ -101,6 +106,7 @@ pub struct NativeDense {
     det_hidden: Layer,
     det_out: Layer,
     radar_channels: usize,
+    header: NativeHeader,
 }
 
 /// The dense network's outputs, channels-last.
@@ -134,6 +140,33 @@ impl NativeDense {
         };
         let radar_down = p.radar_down.iter().map(|c| layer(*c, true)).collect::<Option<Vec<_>>>()?;
         let radar_channels = radar_down.first().map_or(0, |l| l.conv.cin);
+        let header = {
+            let hp = net.header_parts();
+            let c1 = ConvLayer::from_burn(hp.c1)?;
+            let c2 = ConvLayer::from_burn(hp.c2)?;
+            let (h1, w1) = c1.out_hw(hp.roi_samples, hp.roi_samples);
+            let (h2, w2) = c2.out_hw(h1, w1);
+            let vec = |t: burn::prelude::Tensor<2>| t.into_data().convert::<f32>().try_into_vec::<f32>().ok();
+            let vec1 = |t: burn::prelude::Tensor<1>| t.into_data().convert::<f32>().try_into_vec::<f32>().ok();
+            let dense = |l: &burn::nn::Linear| -> Option<header::Dense> {
+                let [d_in, d_out] = l.weight.val().dims();
+                let b = match &l.bias {
+                    Some(b) => vec1(b.val())?,
+                    None => vec![0.0; d_out],
+                };
+                Some(header::Dense { w: vec(l.weight.val())?, b, d_in, d_out })
+            };
+            let mut fc = dense(hp.fc)?;
+            if fc.d_in != h2 * w2 * c2.cout {
+                return None;
+            }
+            fc.w = NativeHeader::permute_fc_rows(&fc.w, fc.d_out, c2.cout, h2, w2);
+            let anchors = match hp.anchors {
+                Some(a) => Some(a.into_data().convert::<f32>().try_into_vec::<f32>().ok()?),
+                None => None,
+            };
+            NativeHeader { c1, c2, fc, out: dense(hp.out)?, anchors, modes: hp.modes, waypoints: hp.waypoints, roi_size_m: hp.roi_size_m, roi_samples: hp.roi_samples }
+        };
         Some(NativeDense {
             lidar: three(p.lidar, true)?,
             map: three(p.map, true)?,
@@ -147,7 +180,13 @@ impl NativeDense {
             det_hidden: layer(p.det_hidden, true)?,
             det_out: layer(p.det_out, false)?,
             radar_channels,
+            header,
         })
+    }
+
+    /// The trajectory header.
+    pub fn header(&self) -> &NativeHeader {
+        &self.header
     }
 
     /// Radar feature channels the network takes (0 without radar).
@@ -261,6 +300,37 @@ mod tests {
             let (dd, df) = (max_diff(&out.det.to_chw(), &want_det), max_diff(&out.features.to_chw(), &want_feats));
             assert!(dd <= 1e-5 && df <= 1e-5, "radar {radar}: detection map differs by {dd}, features by {df}");
             assert!(want_det.iter().any(|v| v.abs() > 1e-3), "a network that outputs zeros tests nothing");
+        }
+    }
+
+    /// The trajectory header on the same features and ROIs (inside, across the edge, outside the
+    /// grid), single, MTP and MultiPath: waypoints and mode logits within 1e-5 of burn's.
+    #[test]
+    fn trajectory_header_equals_burns() {
+        use crate::model::network::TrajectoryFormulation;
+        use crate::model::roi::{GridExtent, Roi};
+        let d = Device::flex();
+        for (modes, form) in [(1, None), (3, Some(TrajectoryFormulation::Mtp)), (2, Some(TrajectoryFormulation::Multipath))] {
+            let cfg = LiRaNetConfig::new(10, 3, 0).with_lidar_stem([8, 8, 8]).with_map_stem(4).with_blocks([8, 8, 8]).with_branch(4).with_features(8).with_roi_samples(9).with_roi_size_m(8.0).with_modes(modes).with_trajectory(form);
+            let mut net = cfg.init(&d);
+            if form == Some(TrajectoryFormulation::Multipath) {
+                let a: Vec<f32> = (0..modes * 6 * 2).map(|i| i as f32 * 0.3 - 2.0).collect();
+                assert!(net.set_anchors(Tensor::<1>::from_floats(a.as_slice(), &d).reshape([modes, 6, 2])));
+            }
+            let native = NativeDense::new(&net).unwrap();
+            let (h, w, f) = (20, 24, 8);
+            let feats = rand(h * w * f, 9, 2.0);
+            let act = Act { h, w, c: f, data: feats.clone() };
+            let t = Tensor::<4>::from_data(TensorData::new(act.to_chw(), [1, f, h, w]), &d);
+            let ext = GridExtent { x_min: -9.6, x_max: 9.6, y_min: -8.0, y_max: 8.0 };
+            let rois = [Roi { batch: 0, x: 1.0, y: 0.5, yaw: 0.3 }, Roi { batch: 0, x: -8.5, y: 7.0, yaw: -2.0 }, Roi { batch: 0, x: 30.0, y: 0.0, yaw: 1.0 }];
+            let want = net.trajectories(t, ext, &rois);
+            let ww = want.waypoints.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
+            let wl = want.mode_logits.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
+            let got = native.header().forward(&act, ext, &rois);
+            let (dw, dl) = (max_diff(&got.waypoints, &ww), max_diff(&got.mode_logits, &wl));
+            assert!(dw <= 1e-5 && dl <= 1e-5, "{modes} modes: waypoints differ by {dw}, logits by {dl}");
+            assert!(native.header().forward(&act, ext, &[]).waypoints.is_empty());
         }
     }
 }

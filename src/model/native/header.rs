@@ -1,0 +1,166 @@
+//! The trajectory header of [`crate::model::network::LiRaNet::trajectories`] on channels-last
+//! features: rotated ROI crops by bilinear sampling (burn-flex's `grid_sample_2d` arithmetic:
+//! align_corners false, zero padding, f64 weights), the two strided convolutions on all crops at
+//! once, and the two linear layers as gemms, the first with its rows permuted once from burn's
+//! channels-first flattening to the channels-last one.
+
+use rayon::prelude::*;
+
+use super::conv::{Act, ConvLayer, View};
+use super::gemm::gemm;
+use crate::model::roi::{GridExtent, Roi};
+
+/// A linear layer `y = x·W + b` (`W` row-major `[in, out]`, burn's layout).
+#[derive(Debug, Clone)]
+pub(crate) struct Dense {
+    pub(crate) w: Vec<f32>,
+    pub(crate) b: Vec<f32>,
+    pub(crate) d_in: usize,
+    pub(crate) d_out: usize,
+}
+
+impl Dense {
+    /// `x` `[n, d_in]` → `[n, d_out]`, ReLU applied when `relu`.
+    fn forward(&self, x: &[f32], n: usize, relu: bool) -> Vec<f32> {
+        let mut y = vec![0.0; n * self.d_out];
+        gemm(n, self.d_in, self.d_out, x, self.d_in, &self.w, &mut y, self.d_out);
+        for row in y.chunks_exact_mut(self.d_out) {
+            for (v, b) in row.iter_mut().zip(&self.b) {
+                let x = *v + *b;
+                *v = if relu && x <= 0.0 { 0.0 } else { x };
+            }
+        }
+        y
+    }
+}
+
+/// The header's weights in the native layout.
+#[derive(Debug, Clone)]
+pub struct NativeHeader {
+    pub(crate) c1: ConvLayer,
+    pub(crate) c2: ConvLayer,
+    /// First linear layer, rows in channels-last flattening order of `c2`'s output.
+    pub(crate) fc: Dense,
+    pub(crate) out: Dense,
+    /// MultiPath anchors `[modes, T, 2]`.
+    pub(crate) anchors: Option<Vec<f32>>,
+    pub(crate) modes: usize,
+    pub(crate) waypoints: usize,
+    pub(crate) roi_size_m: f64,
+    pub(crate) roi_samples: usize,
+}
+
+/// The header's outputs, burn's layouts: waypoints `[N, modes, T, 4]` (x, y, ln σx, ln σy),
+/// mode logits `[N, modes]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeaderOutput {
+    /// `[N, modes, T, 4]`.
+    pub waypoints: Vec<f32>,
+    /// `[N, modes]`.
+    pub mode_logits: Vec<f32>,
+}
+
+impl NativeHeader {
+    /// Reorders burn's first linear layer (rows flattened `[c, h, w]`) to the channels-last
+    /// flattening `[h, w, c]` of a `[h, w, c]` input.
+    pub(crate) fn permute_fc_rows(w: &[f32], d_out: usize, c: usize, h: usize, wd: usize) -> Vec<f32> {
+        let mut out = vec![0.0; w.len()];
+        for ch in 0..c {
+            for y in 0..h {
+                for x in 0..wd {
+                    let src = (ch * h + y) * wd + x;
+                    let dst = (y * wd + x) * c + ch;
+                    out[dst * d_out..(dst + 1) * d_out].copy_from_slice(&w[src * d_out..(src + 1) * d_out]);
+                }
+            }
+        }
+        out
+    }
+
+    /// The crops of `rois` from `features` (`[h, w, c]`, covering `extent`), `[N, S, S, c]`.
+    fn crops(&self, features: &Act, extent: GridExtent, rois: &[Roi]) -> Vec<f32> {
+        let (s, c) = (self.roi_samples, features.c);
+        let (hi, wi) = (features.h, features.w);
+        let size = self.roi_size_m;
+        let step = size / s as f64;
+        let mut out = vec![0.0; rois.len() * s * s * c];
+        if c == 0 || s == 0 {
+            return out;
+        }
+        out.par_chunks_mut(s * c).enumerate().for_each(|(row, dst)| {
+            let (n, i) = (row / s, row % s);
+            let r = rois[n];
+            let (cs, sn) = (r.yaw.cos(), r.yaw.sin());
+            let v = -size / 2.0 + (i as f64 + 0.5) * step;
+            let mut acc = vec![0f64; c];
+            for (j, d) in dst.chunks_exact_mut(c).enumerate() {
+                let u = -size / 2.0 + (j as f64 + 0.5) * step;
+                let x = r.x + cs * u - sn * v;
+                let y = r.y + sn * u + cs * v;
+                // The normalised grid as burn gets it (f32), then burn-flex's sampling in f64.
+                let gx = (2.0 * (x - extent.x_min) / (extent.x_max - extent.x_min) - 1.0) as f32 as f64;
+                let gy = (2.0 * (y - extent.y_min) / (extent.y_max - extent.y_min) - 1.0) as f32 as f64;
+                let px = (gx + 1.0) * (wi as f64) / 2.0 - 0.5;
+                let py = (gy + 1.0) * (hi as f64) / 2.0 - 0.5;
+                if !px.is_finite() || !py.is_finite() {
+                    d.fill(0.0);
+                    continue;
+                }
+                let (x0, y0) = (px.floor() as i64, py.floor() as i64);
+                let (xf, yf) = (px - px.floor(), py - py.floor());
+                let corners = [(x0, y0, (1.0 - xf) * (1.0 - yf)), (x0, y0 + 1, (1.0 - xf) * yf), (x0 + 1, y0, xf * (1.0 - yf)), (x0 + 1, y0 + 1, xf * yf)];
+                acc.fill(0.0);
+                for (xi, yi, wgt) in corners {
+                    if xi >= 0 && xi < wi as i64 && yi >= 0 && yi < hi as i64 {
+                        let at = (yi as usize * wi + xi as usize) * c;
+                        for (a, f) in acc.iter_mut().zip(&features.data[at..at + c]) {
+                            *a += *f as f64 * wgt;
+                        }
+                    }
+                }
+                for (o, a) in d.iter_mut().zip(&acc) {
+                    *o = *a as f32;
+                }
+            }
+        });
+        out
+    }
+
+    /// The header on `rois` of `features` (the dense path's `[h, w, F]` output over `extent`).
+    pub fn forward(&self, features: &Act, extent: GridExtent, rois: &[Roi]) -> HeaderOutput {
+        let (n, m, t) = (rois.len(), self.modes, self.waypoints);
+        if n == 0 {
+            return HeaderOutput { waypoints: Vec::new(), mode_logits: Vec::new() };
+        }
+        let (s, c) = (self.roi_samples, features.c);
+        let crops = self.crops(features, extent, rois);
+        // The convolutions crop by crop (each its own zero padding), the crops in parallel.
+        let (h1, w1) = self.c1.out_hw(s, s);
+        let (h2, w2) = self.c2.out_hw(h1, w1);
+        let per = h2 * w2 * self.c2.cout;
+        let mut flat = vec![0.0; n * per];
+        flat.par_chunks_mut(per).zip(crops.par_chunks(s * s * c)).for_each(|(dst, crop)| {
+            let x = View { data: crop, h: s, w: s, stride: c, off: 0, c };
+            let a = self.c1.forward(x, true);
+            self.c2.forward_into(a.view(), dst, self.c2.cout, 0, true);
+        });
+        let hidden = self.fc.forward(&flat, n, true);
+        let out = self.out.forward(&hidden, n, false); // [N, m·(4T + 1)]
+        let row = m * (4 * t + 1);
+        let mut waypoints = Vec::with_capacity(n * m * t * 4);
+        let mut mode_logits = Vec::with_capacity(n * m);
+        for r in out.chunks_exact(row) {
+            let wp = &r[..m * t * 4];
+            match &self.anchors {
+                Some(a) => {
+                    for (k, q) in wp.chunks_exact(4).enumerate() {
+                        waypoints.extend_from_slice(&[q[0] + a[2 * k], q[1] + a[2 * k + 1], q[2], q[3]]);
+                    }
+                }
+                None => waypoints.extend_from_slice(wp),
+            }
+            mode_logits.extend_from_slice(&r[m * t * 4..]);
+        }
+        HeaderOutput { waypoints, mode_logits }
+    }
+}
