@@ -360,25 +360,25 @@ impl Pipeline {
         // The state goes in whole (waiting for the writer when it is larger than the ring): no
         // other thread can send to this recorder yet.
         for &(t, pose) in read(&self.poses).iter() {
-            r.send_state(&Record::Pose { t_us: t, pose }.encode());
+            r.send_state(Record::Pose { t_us: t, pose }.encode());
         }
         for s in lock(&self.lidar).iter() {
-            r.send_state(&crate::recording::format::lidar_body(s).0);
+            r.send_state(crate::recording::format::lidar_body(s).0);
         }
         {
             let rb = lock(&self.radar);
             for f in rb.iter() {
-                r.send_state(&crate::recording::format::radar_body(f).0);
+                r.send_state(crate::recording::format::radar_body(f).0);
             }
             for (sensor_id, first_us, last_us) in rb.sensors() {
-                r.send_state(&Record::RadarSensor { sensor_id, first_us, last_us }.encode());
+                r.send_state(Record::RadarSensor { sensor_id, first_us, last_us }.encode());
             }
         }
         if let Some(m) = read(&self.map).as_ref() {
-            r.send_state(&crate::recording::format::map_body(m).0);
+            r.send_state(crate::recording::format::map_body(m).0);
         }
-        r.send_state(&Record::Decode(*read(&self.decode)).encode());
-        r.send_state(&Record::StateEnd.encode());
+        r.send_state(Record::Decode(*read(&self.decode)).encode());
+        r.send_state(Record::StateEnd.encode());
         log::info(("recording", 0), || format!("recording to {}", path.display()));
         *slot = Some(r);
         Ok(())

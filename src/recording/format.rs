@@ -161,9 +161,29 @@ impl std::fmt::Display for Stop {
 #[derive(Debug, Default)]
 pub(crate) struct Body(pub Vec<u8>);
 
+thread_local! {
+    /// This thread's buffer for encoding record bodies: [`Body::new`] takes it, [`recycle`] hands
+    /// it back once the record is in the recorder's ring. A pushing thread so encodes every record
+    /// into the same memory; a fresh block per record (a lidar sweep's is ~0.5 MB, 20 times a
+    /// second) would let the heap fragment and grow over hours.
+    static SCRATCH: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Hands an encoded body's buffer back to this thread's scratch (kept when it is the larger).
+pub(crate) fn recycle(mut v: Vec<u8>) {
+    SCRATCH.with_borrow_mut(|s| {
+        if v.capacity() > s.capacity() {
+            v.clear();
+            *s = v;
+        }
+    });
+}
+
 impl Body {
     fn new(kind: u8, capacity: usize) -> Self {
-        let mut v = Vec::with_capacity(capacity + 1);
+        let mut v = SCRATCH.with_borrow_mut(std::mem::take);
+        v.clear();
+        v.reserve(capacity + 1);
         v.push(kind);
         Body(v)
     }

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 
-use super::format::{Header, Record, frame, preamble};
+use super::format::{Header, Record, frame, preamble, recycle};
 use crate::error::{Error, Result};
 
 /// Size of one block of the ring, bytes.
@@ -193,7 +193,9 @@ impl std::fmt::Debug for Sink {
 impl Sink {
     /// Queues a record (dropped, and counted for a gap record, when the ring is full).
     pub fn send(&self, r: &Record) {
-        self.shared.send(&r.encode());
+        let b = r.encode();
+        self.shared.send(&b);
+        recycle(b);
     }
 }
 
@@ -329,20 +331,25 @@ impl Recorder {
 
     /// Queues a record (dropped when the ring is full).
     pub fn send(&self, r: &Record) {
-        self.shared.send(&r.encode());
+        let b = r.encode();
+        self.shared.send(&b);
+        recycle(b);
     }
 
-    /// Queues an encoded record body (dropped when the ring is full).
+    /// Queues an encoded record body (dropped when the ring is full); its buffer goes back to
+    /// this thread's encoding scratch.
     pub(crate) fn send_body(&self, body: Vec<u8>) {
         self.shared.send(&body);
+        recycle(body);
     }
 
     /// Queues a record of the starting state, waiting for room (never dropped; see
     /// [`Shared::send_waiting`]): only while nothing else can send to this recorder.
     /// When the writer thread has gone, the record is lost; the writer logged why and
     /// [`Recorder::stop`] reports it.
-    pub(crate) fn send_state(&self, body: &[u8]) {
-        let _ = self.shared.send_waiting(body);
+    pub(crate) fn send_state(&self, body: Vec<u8>) {
+        let _ = self.shared.send_waiting(&body);
+        recycle(body);
     }
 
     /// The ring's blocks, once stopped, for the next recording to reuse (so that rotating
@@ -445,7 +452,7 @@ mod tests {
             };
             let rec = result(i, n);
             // Wait for room (the state path) so that nothing is dropped whatever the disk does.
-            r.send_state(&rec.encode());
+            r.send_state(rec.encode());
             sent.push(rec.encode());
         }
         let s = r.stop().unwrap().unwrap();
@@ -483,7 +490,7 @@ mod tests {
         // A record larger than the ring does go through the waiting path, in pieces.
         let p2 = tmp("big");
         let r = Recorder::start(&p2, &header(), 2, Vec::new()).unwrap();
-        r.send_state(&too_big.encode());
+        r.send_state(too_big.encode());
         r.stop().unwrap();
         let c = read(&std::fs::read(&p2).unwrap()).unwrap();
         assert_eq!(c.stop, Stop::Complete);
