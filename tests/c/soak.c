@@ -504,6 +504,11 @@ static double *rss;
  * bytes the heaps hold from the system (in use + free inside them). Growth of the first is
  * memory someone keeps; growth of the second alone is fragmentation. */
 static double *heap_used, *heap_held;
+/* When the heaps' held bytes step up by more than 0.5 MB between two samples, glibc's per-arena
+ * account (malloc_info: each arena's size, free chunks by size) is appended to this file, with
+ * the stream time, so that the step can be traced to its arena and its block sizes. */
+static char malloc_steps_path[4096];
+static int n_malloc_steps;
 static size_t n_rss, max_rss;
 static const int64_t rss_period_us = RSS_SUB_US;
 static atomic_int rss_final; /* the sample at end_us is taken */
@@ -537,6 +542,18 @@ static void *planner_thread(void *arg) {
     while (now >= rss_due && !atomic_load(&rss_final)) { /* quiescent: no result of ours alive */
       if (n_rss < max_rss) {
         heap_sample(&heap_used[n_rss], &heap_held[n_rss]);
+        if (n_rss > 0 && heap_held[n_rss] - heap_held[n_rss - 1] > 0.5 && malloc_steps_path[0] && n_malloc_steps < 20) {
+          FILE *f = fopen(malloc_steps_path, "a");
+          if (f) {
+            fprintf(f, "<!-- stream time %.1f s: held %.2f -> %.2f MB, in use %.2f -> %.2f MB -->\n", (double)rss_due / 1e6, heap_held[n_rss - 1],
+                    heap_held[n_rss], heap_used[n_rss - 1], heap_used[n_rss]);
+#if defined(__GLIBC__)
+            malloc_info(0, f);
+#endif
+            fclose(f);
+            ++n_malloc_steps;
+          }
+        }
         rss[n_rss++] = rss_mb();
       }
       if (rss_due >= end_us) atomic_store(&rss_final, 1);
@@ -763,6 +780,10 @@ int main(int argc, char **argv) {
   memset(heap_used, 0, max_rss * sizeof *heap_used);
   memset(heap_held, 0, max_rss * sizeof *heap_held);
 
+  if (csv) {
+    snprintf(malloc_steps_path, sizeof malloc_steps_path, "%s_malloc_steps.xml", csv);
+    remove(malloc_steps_path);
+  }
   liranet_set_log_level(LIRANET_LOG_WARN);
   liranet_set_log_callback(on_log, NULL);
   liranet_status s = liranet_context_create(config, model, &ctx);
