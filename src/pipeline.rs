@@ -466,9 +466,7 @@ impl Pipeline {
             Some(native) => {
                 // Radar MLPs on burn (sparse slots); the dense layers and the trajectory header
                 // native, channels-last.
-                let radar = crate::model::input::radar_batch(&[&inputs], &model.device).and_then(|rb| model.net.radar_features(&rb));
-                let (l, m) = (&inputs.lidar, &inputs.map);
-                let out = native.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)));
+                let out = native.forward_bev(&model.net, &inputs, &model.device);
                 let (h, w) = (out.det.h, out.det.w);
                 let boxes = decode_boxes(&out.det.to_chw(), h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
                 let traj = native.header().forward(&out.features, extent_of(h, w), &rois_of(&boxes));

@@ -177,9 +177,7 @@ fn main() {
     let native = (args.engine == "native").then(|| liranet::model::native::NativeDense::new(&net).expect("every layer has a native kernel"));
     let forward = || match &native {
         Some(n) => {
-            let radar = batch.radar.as_ref().and_then(|rb| net.radar_features(rb));
-            let (l, m) = (&inputs.lidar, &inputs.map);
-            let out = n.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)));
+            let out = n.forward_bev(&net, &inputs, &device);
             let (h, w) = (out.det.h, out.det.w);
             let det = Tensor::<4>::from_data(TensorData::new(out.det.to_chw(), [1, out.det.c, h, w]), &device);
             let feats = Tensor::<4>::from_data(TensorData::new(out.features.to_chw(), [1, out.features.c, h, w]), &device);

@@ -48,14 +48,12 @@ fn native_dense_forward_equals_burns_on_the_shipped_model() {
     let device = Device::flex();
     let (net, _) = liranet::model::weights::load(&model(), &Config::compact(), &device).unwrap();
     let batch = liranet::model::input::batch(&[&inputs], &device);
-    let radar = batch.radar.as_ref().and_then(|rb| net.radar_features(rb));
-    assert!(radar.is_some(), "the shipped model fuses radar");
+    assert!(batch.radar.as_ref().and_then(|rb| net.radar_features(rb)).is_some(), "the shipped model fuses radar");
     let (det, feats) = net.forward(batch.lidar, batch.radar.as_ref(), batch.map);
     let want_det = det.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
     let want_feats = feats.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
     let native = NativeDense::new(&net).expect("every layer of the shipped model is native");
-    let (l, m) = (&inputs.lidar, &inputs.map);
-    let out = native.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)));
+    let out = native.forward_bev(&net, &inputs, &device);
     let (dd, df) = (max_diff(&out.det.to_chw(), &want_det), max_diff(&out.features.to_chw(), &want_feats));
     let scale = want_det.iter().fold(0f32, |a, v| a.max(v.abs()));
     println!("native vs burn on the shipped model: detection map max |diff| {dd:e} (values up to {scale}), features {df:e}");

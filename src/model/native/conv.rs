@@ -193,7 +193,7 @@ impl ConvLayer {
             _ => return None,
         };
         let k = kh;
-        let src = conv.weight.val().into_data().convert::<f32>().try_into_vec::<f32>().ok()?;
+        let src = super::floats(conv.weight.val())?;
         let mut w = vec![0.0; k * k * cin * cout];
         for co in 0..cout {
             for ci in 0..cin {
@@ -205,7 +205,7 @@ impl ConvLayer {
             }
         }
         let bias = match &conv.bias {
-            Some(b) => b.val().into_data().convert::<f32>().try_into_vec::<f32>().ok()?,
+            Some(b) => super::floats(b.val())?,
             None => vec![0.0; cout],
         };
         Some(ConvLayer { cin, cout, k, stride: conv.stride[0], pad, w, bias })

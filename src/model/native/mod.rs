@@ -28,6 +28,12 @@ pub use header::{HeaderOutput, NativeHeader};
 use conv::{add_resized, relu, resize_into};
 
 use super::network::LiRaNet;
+use crate::features::BevInputs;
+
+/// A burn tensor's values as f32 (`None` when they cannot be read back).
+pub(crate) fn floats<const D: usize>(t: burn::prelude::Tensor<D>) -> Option<Vec<f32>> {
+    t.into_data().convert::<f32>().try_into_vec::<f32>().ok()
+}
 
 /// Conv + ReLU, or a plain conv.
 #[derive(Debug, Clone)]
@@ -146,15 +152,13 @@ impl NativeDense {
             let c2 = ConvLayer::from_burn(hp.c2)?;
             let (h1, w1) = c1.out_hw(hp.roi_samples, hp.roi_samples);
             let (h2, w2) = c2.out_hw(h1, w1);
-            let vec = |t: burn::prelude::Tensor<2>| t.into_data().convert::<f32>().try_into_vec::<f32>().ok();
-            let vec1 = |t: burn::prelude::Tensor<1>| t.into_data().convert::<f32>().try_into_vec::<f32>().ok();
             let dense = |l: &burn::nn::Linear| -> Option<header::Dense> {
                 let [d_in, d_out] = l.weight.val().dims();
                 let b = match &l.bias {
-                    Some(b) => vec1(b.val())?,
+                    Some(b) => floats(b.val())?,
                     None => vec![0.0; d_out],
                 };
-                Some(header::Dense { w: vec(l.weight.val())?, b, d_in, d_out })
+                Some(header::Dense { w: floats(l.weight.val())?, b, d_in, d_out })
             };
             let mut fc = dense(hp.fc)?;
             if fc.d_in != h2 * w2 * c2.cout {
@@ -162,7 +166,7 @@ impl NativeDense {
             }
             fc.w = NativeHeader::permute_fc_rows(&fc.w, fc.d_out, c2.cout, h2, w2);
             let anchors = match hp.anchors {
-                Some(a) => Some(a.into_data().convert::<f32>().try_into_vec::<f32>().ok()?),
+                Some(a) => Some(floats(a)?),
                 None => None,
             };
             NativeHeader { c1, c2, fc, out: dense(hp.out)?, anchors, modes: hp.modes, waypoints: hp.waypoints, roi_size_m: hp.roi_size_m, roi_samples: hp.roi_samples }
@@ -194,6 +198,29 @@ impl NativeDense {
         self.radar_channels
     }
 
+    /// Scale `i` (1 or 2) of the stems' concatenation `[lidar | map | radar]` from scale `i − 1`'s:
+    /// each modality's stem convolves its own slice of the previous scale into its slice.
+    fn next_scale(&self, i: usize, prev: &Act, r: usize) -> Act {
+        let (lp, mp) = (self.lidar[i - 1].conv.cout, self.map[i - 1].conv.cout);
+        let (lc, mc) = (self.lidar[i].conv.cout, self.map[i].conv.cout);
+        let (h, w) = self.lidar[i].out_hw(prev.h, prev.w);
+        let mut x = Act::zeros(h, w, lc + mc + r);
+        self.lidar[i].forward_into(prev.slice(0, lp), &mut x, 0);
+        self.map[i].forward_into(prev.slice(lp, mp), &mut x, lc);
+        if r > 0 {
+            self.radar_down[i - 1].forward_into(prev.slice(lp + mp, r), &mut x, lc + mc);
+        }
+        x
+    }
+
+    /// The dense forward of one frame's built inputs, as `Pipeline::run` does it: the radar MLPs
+    /// of `net` (burn) on the inputs' associated slots, then [`Self::forward`] on the rasters.
+    pub fn forward_bev(&self, net: &LiRaNet, inputs: &BevInputs, device: &burn::prelude::Device) -> DenseOutput {
+        let radar = crate::model::input::radar_batch(&[inputs], device).and_then(|rb| net.radar_features(&rb));
+        let (l, m) = (&inputs.lidar, &inputs.map);
+        self.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)))
+    }
+
     /// The dense forward of [`LiRaNet::forward`] for one frame: `lidar` `[L·Z, h, w]` and `map`
     /// `[C, h, w]` channels-first (as the features stage makes them), `radar` the radar feature
     /// module's output `[R, hr, wr]` channels-first (`None` without radar).
@@ -201,8 +228,7 @@ impl NativeDense {
         let xl = Act::from_chw(lidar, lidar_chw[0], lidar_chw[1], lidar_chw[2]);
         let xm = Act::from_chw(map, map_chw[0], map_chw[1], map_chw[2]);
         let r = if radar.is_some() { self.radar_channels } else { 0 };
-        let (l1c, l2c, l3c) = (self.lidar[0].conv.cout, self.lidar[1].conv.cout, self.lidar[2].conv.cout);
-        let (m1c, m2c, m3c) = (self.map[0].conv.cout, self.map[1].conv.cout, self.map[2].conv.cout);
+        let (l1c, m1c) = (self.lidar[0].conv.cout, self.map[0].conv.cout);
         // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
         let (h1, w1) = self.lidar[0].out_hw(xl.h, xl.w);
         let mut x1 = Act::zeros(h1, w1, l1c + m1c + r);
@@ -213,20 +239,8 @@ impl NativeDense {
             let ldc = x1.c;
             resize_into(ra.view(), h1, w1, &mut x1.data, ldc, l1c + m1c);
         }
-        let (h2, w2) = self.lidar[1].out_hw(h1, w1);
-        let mut x2 = Act::zeros(h2, w2, l2c + m2c + r);
-        self.lidar[1].forward_into(x1.slice(0, l1c), &mut x2, 0);
-        self.map[1].forward_into(x1.slice(l1c, m1c), &mut x2, l2c);
-        if r > 0 {
-            self.radar_down[0].forward_into(x1.slice(l1c + m1c, r), &mut x2, l2c + m2c);
-        }
-        let (h3, w3) = self.lidar[2].out_hw(h2, w2);
-        let mut x3 = Act::zeros(h3, w3, l3c + m3c + r);
-        self.lidar[2].forward_into(x2.slice(0, l2c), &mut x3, 0);
-        self.map[2].forward_into(x2.slice(l2c, m2c), &mut x3, l3c);
-        if r > 0 {
-            self.radar_down[1].forward_into(x2.slice(l2c + m2c, r), &mut x3, l3c + m3c);
-        }
+        let x2 = self.next_scale(1, &x1, r);
+        let x3 = self.next_scale(2, &x2, r);
         drop((xl, xm));
         let b1 = self.block1.forward(x1.view(), x2.view(), x3.view());
         drop((x1, x2, x3));
