@@ -255,27 +255,39 @@ fn score_threshold_is_a_config_field_with_the_old_default() {
     v.as_object_mut().unwrap().remove("detection");
     assert_eq!(Config::from_json(&v.to_string()).unwrap(), Config::compact());
     let cfg = small_cfg();
-    let path = tiny_model(&cfg, "score");
-    let run = |threshold: f64| {
+    let run = |path: &std::path::Path, threshold: f64| {
         let mut c = cfg.clone();
         c.detection.score_threshold = threshold;
         let p = Pipeline::new(c).unwrap();
-        p.load_model(&path).unwrap();
+        p.load_model(path).unwrap();
         poses(&p, 200_000);
         push_lidar(&p, 100_000).unwrap();
         // Boxes and scores (the trajectory header runs on another batch of ROIs per threshold).
         p.run(100_000).unwrap().detections.into_iter().map(|d| (d.bbox, d.score)).collect::<Vec<_>>()
     };
-    let all = run(0.0);
-    assert!(all.len() > 2);
+    // An untrained network often scores every cell alike (the cells the sweep misses all see the
+    // same zeros, and a random init may leave the hit cells within rounding of them): draw fresh
+    // weights until at least two scores differ, so that a threshold between them means something.
+    let (path, all, tau) = (0..12)
+        .find_map(|attempt| {
+            let path = tiny_model(&cfg, &format!("score{attempt}"));
+            let all = run(&path, 0.0);
+            let mut scores: Vec<f64> = all.iter().map(|d| d.1).collect();
+            scores.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            // A threshold between two distinct scores (scores come back rounded to f32).
+            let k = (scores.len() / 2..scores.len()).chain(1..scores.len() / 2).find(|&k| scores[k] - scores[k - 1] > 1e-6);
+            match k {
+                Some(k) if all.len() > 2 => Some((path, all, 0.5 * (scores[k - 1] + scores[k]))),
+                _ => {
+                    std::fs::remove_file(&path).ok();
+                    None
+                }
+            }
+        })
+        .expect("twelve random inits all scored every detection alike");
     // Greedy NMS in score order: a higher threshold returns exactly the objects at or above it.
-    let mut scores: Vec<f64> = all.iter().map(|d| d.1).collect();
-    scores.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    // A threshold between two distinct scores (scores come back rounded to f32).
-    let k = (scores.len() / 2..scores.len()).chain(1..scores.len() / 2).find(|&k| scores[k] - scores[k - 1] > 1e-6).expect("distinct scores");
-    let tau = 0.5 * (scores[k - 1] + scores[k]);
     let want: Vec<_> = all.iter().filter(|d| d.1 >= tau).cloned().collect();
-    assert_eq!(run(tau), want);
+    assert_eq!(run(&path, tau), want);
     assert!(want.len() < all.len());
     let mut bad = cfg.clone();
     bad.detection.score_threshold = 1.0;
