@@ -464,12 +464,13 @@ impl Pipeline {
         let rois_of = |boxes: &[(crate::decode::BevBox, f64)]| -> Vec<Roi> { boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect() };
         let (boxes, wp, logits) = match &model.native {
             Some(native) => {
-                // Radar MLPs on burn (sparse slots); the dense layers and the trajectory header
-                // native, channels-last.
-                let out = native.forward_bev(&model.net, &inputs, &model.device);
+                // The radar module, the dense layers and the trajectory header native,
+                // channels-last.
+                let out = native.forward_bev(&inputs);
                 let (h, w) = (out.det.h, out.det.w);
                 let boxes = decode_boxes(&out.det.to_chw(), h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
                 let traj = native.header().forward(&out.features, extent_of(h, w), &rois_of(&boxes));
+                native.recycle(out);
                 (boxes, traj.waypoints, traj.mode_logits)
             }
             None => {

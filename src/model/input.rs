@@ -78,6 +78,27 @@ impl RadarSlots {
         self.push(b, slot / (cells * k), (slot / k) % cells, features);
     }
 
+    /// Frames, radar grid rows and columns.
+    pub fn grid(&self) -> (usize, usize, usize) {
+        (self.batch, self.height, self.width)
+    }
+
+    /// Sweeps.
+    pub fn sweeps(&self) -> usize {
+        self.feats.len()
+    }
+
+    /// The active cells' flat positions `b · Hr · Wr + row · Wr + col`, in the order of their
+    /// first slot.
+    pub fn active_cells(&self) -> &[i64] {
+        &self.cells
+    }
+
+    /// Sweep `m`'s slots: their scaled edge features `[S, 7]` and each one's active-cell row.
+    pub fn sweep(&self, m: usize) -> (&[f32], &[i64]) {
+        (&self.feats[m], &self.cell[m])
+    }
+
     /// Slots added so far.
     pub fn slots(&self) -> usize {
         self.cell.iter().map(Vec::len).sum()
@@ -131,6 +152,13 @@ pub fn batch(inputs: &[&BevInputs], device: &Device) -> ModelInputs {
 /// carry no radar index, i.e. radar is off). The native CPU path uses it: its dense layers read
 /// the lidar and map rasters in place.
 pub fn radar_batch(inputs: &[&BevInputs], device: &Device) -> Option<RadarBatch> {
+    radar_slots(inputs).map(|s| s.into_batch(device))
+}
+
+/// The associated slots of `inputs` on the host, before [`RadarSlots::into_batch`] uploads them
+/// (`None` when the inputs carry no radar index). The native CPU path's radar module reads them
+/// in place.
+pub fn radar_slots(inputs: &[&BevInputs]) -> Option<RadarSlots> {
     let b = inputs.len();
     let idx = &inputs[0].radar.index.shape; // [M, Hr, Wr, K]
     (idx.len() == 4 && idx[0] > 0).then(|| {
@@ -143,6 +171,6 @@ pub fn radar_batch(inputs: &[&BevInputs], device: &Device) -> Option<RadarBatch>
                 }
             }
         }
-        slots.into_batch(device)
+        slots
     })
 }

@@ -237,6 +237,7 @@ pub(crate) struct InceptionParts<'a> {
 pub(crate) struct DenseParts<'a> {
     pub lidar: [&'a Conv2d; 3],
     pub map: [&'a Conv2d; 3],
+    pub radar: Option<&'a RadarFeatures>,
     pub radar_down: Vec<&'a Conv2d>,
     pub block1: InceptionParts<'a>,
     pub down2: &'a Conv2d,
@@ -382,6 +383,7 @@ impl LiRaNet {
         DenseParts {
             lidar: c3(&self.lidar),
             map: c3(&self.map),
+            radar: self.radar.as_ref(),
             radar_down: self.radar_down.iter().map(|c| &c.conv).collect(),
             block1: self.block1.parts(),
             down2: &self.down2.conv,

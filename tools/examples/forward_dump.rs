@@ -68,7 +68,7 @@ struct Args {
     #[arg(long)]
     time_only: bool,
     /// The dense forward's engine: `native` (the runtime's default on the CPU: channels-last
-    /// layers, radar MLPs on burn) or `burn` (burn-flex for every layer).
+    /// radar module and layers) or `burn` (burn-flex for every layer).
     #[arg(long, default_value = "native", value_parser = ["native", "burn"])]
     engine: String,
 }
@@ -177,10 +177,11 @@ fn main() {
     let native = (args.engine == "native").then(|| liranet::model::native::NativeDense::new(&net).expect("every layer has a native kernel"));
     let forward = || match &native {
         Some(n) => {
-            let out = n.forward_bev(&net, &inputs, &device);
+            let out = n.forward_bev(&inputs);
             let (h, w) = (out.det.h, out.det.w);
             let det = Tensor::<4>::from_data(TensorData::new(out.det.to_chw(), [1, out.det.c, h, w]), &device);
             let feats = Tensor::<4>::from_data(TensorData::new(out.features.to_chw(), [1, out.features.c, h, w]), &device);
+            n.recycle(out); // as the pipeline does after the trajectory header
             let v = det.clone().into_data();
             (det, feats, v)
         }

@@ -53,7 +53,7 @@ fn native_dense_forward_equals_burns_on_the_shipped_model() {
     let want_det = det.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
     let want_feats = feats.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
     let native = NativeDense::new(&net).expect("every layer of the shipped model is native");
-    let out = native.forward_bev(&net, &inputs, &device);
+    let out = native.forward_bev(&inputs);
     let (dd, df) = (max_diff(&out.det.to_chw(), &want_det), max_diff(&out.features.to_chw(), &want_feats));
     let scale = want_det.iter().fold(0f32, |a, v| a.max(v.abs()));
     println!("native vs burn on the shipped model: detection map max |diff| {dd:e} (values up to {scale}), features {df:e}");

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use burn::nn::PaddingConfig2d;
 use burn::nn::conv::Conv2d;
 
-use super::gemm::gemm;
+use super::gemm::{gemm, gemm_add};
 
 /// Target size of one thread's im2col tile, floats (≈ 512 KiB: it stays in L2 between being
 /// written and being packed by the gemm).
@@ -27,6 +27,76 @@ thread_local! {
 /// the small passes on the calling thread instead was slower, the pool being awake anyway).
 fn for_chunks(data: &mut [f32], len: usize, f: impl Fn(usize, &mut [f32]) + Sync + Send) {
     data.par_chunks_mut(len).enumerate().for_each(|(i, c)| f(i, c));
+}
+
+/// Buffers kept from one forward for the next, so that a steady stream of runs allocates (and
+/// zero-fills, and page-faults) nothing for its activations: each forward asks for the same
+/// sizes in the same order, and gets back what the previous one gave. The contents of a taken
+/// buffer are whatever was there before; every caller in this module writes all of it before
+/// reading any (tested: a second forward on other inputs equals burn's).
+#[derive(Debug, Default)]
+pub struct Pool(std::sync::Mutex<Vec<Vec<f32>>>);
+
+/// Buffers a pool keeps at most (the dense forward uses about 20 at once).
+const POOL_BUFFERS: usize = 64;
+
+impl Clone for Pool {
+    /// A new, empty pool (buffers are not shared between copies of a network).
+    fn clone(&self) -> Pool {
+        Pool::default()
+    }
+}
+
+impl Pool {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<Vec<f32>>> {
+        self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// `len` floats of unspecified value: the smallest kept buffer that holds them, else a new
+    /// one.
+    pub fn take(&self, len: usize) -> Vec<f32> {
+        let mut kept = self.lock();
+        let best = kept.iter().enumerate().filter(|(_, v)| v.len() >= len).min_by_key(|(_, v)| v.len()).map(|(i, _)| i);
+        match best {
+            Some(i) => {
+                let mut v = kept.swap_remove(i);
+                v.truncate(len);
+                v
+            }
+            None => {
+                drop(kept);
+                vec![0.0; len]
+            }
+        }
+    }
+
+    /// An activation `[h, w, c]` of unspecified values.
+    pub fn act(&self, h: usize, w: usize, c: usize) -> Act {
+        Act { h, w, c, data: self.take(h * w * c) }
+    }
+
+    /// Keeps `v` for a later [`Self::take`] (its whole capacity).
+    pub fn give(&self, mut v: Vec<f32>) {
+        if v.capacity() == 0 {
+            return;
+        }
+        let cap = v.capacity();
+        v.resize(cap, 0.0); // filled once, the first time a buffer comes back shorter than it is
+        let mut kept = self.lock();
+        if kept.len() < POOL_BUFFERS {
+            kept.push(v);
+        }
+    }
+
+    /// Keeps an activation's buffer.
+    pub fn give_act(&self, a: Act) {
+        self.give(a.data);
+    }
+
+    /// Buffers kept now.
+    pub fn kept(&self) -> usize {
+        self.lock().len()
+    }
 }
 
 /// An owned channels-last activation `[h, w, c]`.
@@ -79,8 +149,13 @@ impl Act {
 
     /// From channels-first `[c, h, w]`.
     pub fn from_chw(data: &[f32], c: usize, h: usize, w: usize) -> Act {
+        Act::from_chw_in(data, c, h, w, vec![0.0; h * w * c])
+    }
+
+    /// [`Self::from_chw`] into `out` (`h·w·c` floats, every one overwritten).
+    pub fn from_chw_in(data: &[f32], c: usize, h: usize, w: usize, mut out: Vec<f32>) -> Act {
         assert_eq!(data.len(), c * h * w, "CHW buffer of {} floats for [{c}, {h}, {w}]", data.len());
-        let mut out = vec![0.0; h * w * c];
+        assert_eq!(out.len(), c * h * w, "from_chw_in: destination of {} floats", out.len());
         if c > 0 && w > 0 {
             for_chunks(&mut out, w * c, |y, row| {
                 for ch in 0..c {
@@ -219,7 +294,13 @@ impl ConvLayer {
     /// Into a new activation `[oh, ow, cout]`.
     pub fn forward(&self, x: View<'_>, relu: bool) -> Act {
         let (oh, ow) = self.out_hw(x.h, x.w);
-        let mut out = Act { h: oh, w: ow, c: self.cout, data: vec![0.0; oh * ow * self.cout] };
+        self.forward_in(x, relu, Act { h: oh, w: ow, c: self.cout, data: vec![0.0; oh * ow * self.cout] })
+    }
+
+    /// Into `out`, an activation of the output's shape whose values are all overwritten (one
+    /// taken from a [`Pool`]).
+    pub fn forward_in(&self, x: View<'_>, relu: bool, mut out: Act) -> Act {
+        assert_eq!((out.h, out.w, out.c), { let (oh, ow) = self.out_hw(x.h, x.w); (oh, ow, self.cout) }, "conv: output buffer of another shape");
         self.forward_into(x, &mut out.data, self.cout, 0, relu);
         out
     }
@@ -260,6 +341,9 @@ impl ConvLayer {
                 }
             }
         };
+        if self.k == 3 && self.stride == 1 && self.pad == 1 && ow >= 4 {
+            return self.forward_3x3(x, dst, ldc, off, relu);
+        }
         if direct {
             dst.par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
                 let pixels = c.len() / ldc;
@@ -283,6 +367,82 @@ impl ConvLayer {
                 gemm(pixels, kk, n, col, kk, &self.w, &mut c[off..], ldc);
             });
             post(c, pixels);
+        });
+    }
+
+    /// The 3×3, stride 1, padding 1 convolution without im2col. Each tile of output rows copies
+    /// its input rows, zero-padded by one pixel on every side, into a dense slab `[R + 2, w + 2,
+    /// cin]`; in that slab the three taps of kernel row `ky` for output pixel `(r, x)` are the
+    /// `3·cin` contiguous floats at `((r + ky)·(w + 2) + x)·cin`, so row `p = r·(w + 2) + x` of a
+    /// sliding-window matrix with row stride `cin`. Three accumulating gemms (k = 3·cin, one per
+    /// kernel row) then compute every output pixel of the tile in padded-width order, the two
+    /// pad columns of each row included (computed and dropped), and the post pass adds the bias,
+    /// applies the ReLU and writes the valid pixels into the destination's channel slice. The
+    /// slab is 1 + 2/R times the tile's input, against im2col's 9 times.
+    fn forward_3x3(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
+        let (h, w, cin, n) = (x.h, x.w, self.cin, self.cout);
+        let wp = w + 2;
+        let threads = rayon::current_num_threads().max(1);
+        let by_cache = (TILE_FLOATS / (wp * (cin + n))).max(1);
+        let rows = by_cache.min(h.div_ceil(threads)).max(1);
+        let dense = x.stride == cin && x.off == 0;
+        let bias = &self.bias[..n];
+        let kr = 3 * cin; // one kernel row's taps
+        dst[..h * w * ldc].par_chunks_mut(rows * w * ldc).enumerate().for_each(|(t, c)| {
+            let y0 = t * rows;
+            let r = c.len() / (w * ldc);
+            COL.with_borrow_mut(|buf| {
+                let slab_len = (r + 2) * wp * cin;
+                let m = r * wp - 2; // the last row's two pad columns are not needed
+                if buf.len() < slab_len + r * wp * n {
+                    buf.resize(slab_len + r * wp * n, 0.0);
+                }
+                let (slab, out) = buf.split_at_mut(slab_len);
+                for (i, srow) in slab.chunks_exact_mut(wp * cin).enumerate() {
+                    let iy = (y0 + i) as isize - 1;
+                    if iy < 0 || iy as usize >= h {
+                        srow.fill(0.0);
+                        continue;
+                    }
+                    let base = iy as usize * w;
+                    srow[..cin].fill(0.0);
+                    srow[(wp - 1) * cin..].fill(0.0);
+                    let inner = &mut srow[cin..(wp - 1) * cin];
+                    if dense {
+                        inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]);
+                    } else {
+                        for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
+                            let at = (base + px) * x.stride + x.off;
+                            d.copy_from_slice(&x.data[at..at + cin]);
+                        }
+                    }
+                }
+                let out = &mut out[..r * wp * n];
+                for ky in 0..3 {
+                    let a = &slab[ky * wp * cin..];
+                    let wk = &self.w[ky * kr * n..(ky + 1) * kr * n];
+                    if ky == 0 {
+                        gemm(m, kr, n, a, cin, wk, out, n);
+                    } else {
+                        gemm_add(m, kr, n, a, cin, wk, out, n);
+                    }
+                }
+                for (orow, crow) in out.chunks_exact(wp * n).zip(c.chunks_exact_mut(w * ldc)) {
+                    for (o, px) in orow.chunks_exact(n).zip(crow.chunks_exact_mut(ldc)) {
+                        let d = &mut px[off..off + n];
+                        if relu {
+                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
+                                let x = *v + *b;
+                                *d = if x > 0.0 { x } else { 0.0 };
+                            }
+                        } else {
+                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
+                                *d = *v + *b;
+                            }
+                        }
+                    }
+                }
+            });
         });
     }
 
@@ -354,7 +514,9 @@ mod tests {
     #[test]
     fn convolutions_equal_burns() {
         let d = Device::flex();
-        for &(cin, cout, k, s, h, w) in &[(5, 7, 3, 1, 13, 11), (30, 32, 3, 2, 24, 21), (12, 9, 1, 1, 7, 10), (3, 8, 3, 2, 9, 9), (16, 24, 3, 1, 1, 1)] {
+        // 3×3 stride 1 runs the implicit path from 4 columns up (the first and the two after the
+        // strided ones; one tile row and several), im2col below (the last).
+        for &(cin, cout, k, s, h, w) in &[(5, 7, 3, 1, 13, 11), (30, 32, 3, 2, 24, 21), (12, 9, 1, 1, 7, 10), (3, 8, 3, 2, 9, 9), (40, 24, 3, 1, 1, 6), (48, 24, 3, 1, 37, 30), (16, 24, 3, 1, 1, 1)] {
             let p = k / 2;
             let conv = Conv2dConfig::new([cin, cout], [k, k]).with_stride([s, s]).with_padding(PaddingConfig2d::Explicit(p, p, p, p)).init(&d);
             let input = rand(cin * h * w, (cin * 31 + k) as u64);
@@ -362,21 +524,29 @@ mod tests {
             let want = burn_chw(burn::tensor::activation::relu(conv.forward(x)));
             let layer = ConvLayer::from_burn(&conv).unwrap();
             let xa = Act::from_chw(&input, cin, h, w);
+            // The same input as channels 2 .. 2 + cin of a wider activation (a concatenation's
+            // slice), the other channels garbage that must not leak in.
+            let mut wide = Act { h, w, c: cin + 3, data: vec![1e6; h * w * (cin + 3)] };
+            for (px, v) in xa.data.chunks_exact(cin).enumerate() {
+                wide.data[px * (cin + 3) + 2..px * (cin + 3) + 2 + cin].copy_from_slice(v);
+            }
             let (oh, ow) = layer.out_hw(h, w);
             let ldc = cout + 5;
-            let mut dst = vec![-7.0f32; oh * ow * ldc];
-            layer.forward_into(xa.view(), &mut dst, ldc, 3, true);
-            let got = Act { h: oh, w: ow, c: ldc, data: dst.clone() };
-            let chw = got.to_chw();
-            for co in 0..cout {
-                for i in 0..oh * ow {
-                    let (g, e) = (chw[(co + 3) * oh * ow + i], want[co * oh * ow + i]);
-                    assert!((g - e).abs() <= 1e-5, "({cin},{cout},{k},{s}) channel {co} pixel {i}: {g} vs {e}");
+            for input_view in [xa.view(), wide.slice(2, cin)] {
+                let mut dst = vec![-7.0f32; oh * ow * ldc];
+                layer.forward_into(input_view, &mut dst, ldc, 3, true);
+                let got = Act { h: oh, w: ow, c: ldc, data: dst.clone() };
+                let chw = got.to_chw();
+                for co in 0..cout {
+                    for i in 0..oh * ow {
+                        let (g, e) = (chw[(co + 3) * oh * ow + i], want[co * oh * ow + i]);
+                        assert!((g - e).abs() <= 1e-5, "({cin},{cout},{k},{s}) channel {co} pixel {i}: {g} vs {e}");
+                    }
                 }
-            }
-            for px in 0..oh * ow {
-                for ch in (0..3).chain(cout + 3..ldc) {
-                    assert_eq!(dst[px * ldc + ch], -7.0, "channel {ch} outside the slice was written");
+                for px in 0..oh * ow {
+                    for ch in (0..3).chain(cout + 3..ldc) {
+                        assert_eq!(dst[px * ldc + ch], -7.0, "channel {ch} outside the slice was written");
+                    }
                 }
             }
         }

@@ -8,22 +8,35 @@
 use nalgebra::{DMatrixView, DMatrixViewMut, Dyn, U1};
 
 /// `c[i·ldc + j] = Σ_p a[i·lda + p] · b[p·n + j]` for `i < m`, `j < n`, `p < k`: `a` row-major with
-/// row stride `lda ≥ k`, `b` row-major `k × n` (contiguous), `c` row-major with row stride
-/// `ldc ≥ n`. Elements of `c` outside the `m × n` block (the rest of each row) are left as they
-/// are; `c` is not read. Single-threaded: callers split the rows across threads.
+/// row stride `lda` (rows may overlap: `lda < k` reads a sliding window), `b` row-major `k × n`
+/// (contiguous), `c` row-major with row stride `ldc ≥ n`. Elements of `c` outside the `m × n`
+/// block (the rest of each row) are left as they are; `c` is not read. Single-threaded: callers
+/// split the rows across threads.
 pub(crate) fn gemm(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &mut [f32], ldc: usize) {
+    product(m, k, n, a, lda, b, c, ldc, false);
+}
+
+/// [`gemm`] added to what `c` holds: `c[i·ldc + j] += Σ_p a[i·lda + p] · b[p·n + j]`.
+pub(crate) fn gemm_add(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &mut [f32], ldc: usize) {
+    product(m, k, n, a, lda, b, c, ldc, true);
+}
+
+#[allow(clippy::too_many_arguments)]
+fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &mut [f32], ldc: usize, add: bool) {
     if m == 0 || n == 0 {
         return;
     }
-    assert!(lda >= k && ldc >= n, "gemm: strides {lda}, {ldc} below k = {k}, n = {n}");
+    assert!(lda >= 1 && ldc >= n, "gemm: strides {lda}, {ldc} (k = {k}, n = {n})");
     assert!(a.len() >= (m - 1) * lda + k && b.len() >= k * n && c.len() >= (m - 1) * ldc + n, "gemm: buffers too small");
     if k == 0 {
-        for i in 0..m {
-            c[i * ldc..i * ldc + n].fill(0.0);
+        if !add {
+            for i in 0..m {
+                c[i * ldc..i * ldc + n].fill(0.0);
+            }
         }
         return;
     }
-    if m <= 5 || n <= 5 || k <= 5 {
+    if !add && (m <= 5 || n <= 5 || k <= 5) {
         // Below nalgebra's threshold for handing the product to matrixmultiply its generic loops
         // run; clear `c` so that nothing there can leak into the result.
         for i in 0..m {
@@ -34,7 +47,7 @@ pub(crate) fn gemm(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32
     let bt = DMatrixView::<f32, U1, Dyn>::from_slice_with_strides_generic(b, Dyn(n), Dyn(k), U1, Dyn(n));
     let mut ct = DMatrixViewMut::<f32, U1, Dyn>::from_slice_with_strides_generic(c, Dyn(n), Dyn(m), U1, Dyn(ldc));
     // beta = 0: `c` is never read (nalgebra's and matrixmultiply's contract).
-    ct.gemm(1.0, &bt, &at, 0.0);
+    ct.gemm(1.0, &bt, &at, if add { 1.0 } else { 0.0 });
 }
 
 #[cfg(test)]
@@ -49,6 +62,24 @@ mod tests {
             }
         }
         c
+    }
+
+    /// Adding to `c`, with overlapping rows of `a` (`lda < k`, the implicit convolution's sliding
+    /// window), large and small shapes: `c` ends up as what it held plus the product.
+    #[test]
+    fn adds_with_overlapping_rows() {
+        for &(m, k, n, lda) in &[(120, 48, 24, 16), (3, 9, 4, 3), (64, 30, 7, 10)] {
+            let a: Vec<f32> = (0..(m - 1) * lda + k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
+            let b: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+            let before: Vec<f32> = (0..m * n).map(|i| (i % 13) as f32 - 6.0).collect();
+            let mut c = before.clone();
+            gemm_add(m, k, n, &a, lda, &b, &mut c, n);
+            let want = naive(m, k, n, &a, lda, &b);
+            for i in 0..m * n {
+                let w = want[i] + before[i] as f64;
+                assert!((c[i] as f64 - w).abs() <= 1e-5 * (1.0 + w.abs()) * (k as f64).sqrt(), "({m},{k},{n}) [{i}]: {} vs {w}", c[i]);
+            }
+        }
     }
 
     /// Against a plain triple loop in f64, for large (matrixmultiply) and small shapes, with row

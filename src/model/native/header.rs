@@ -20,8 +20,18 @@ pub(crate) struct Dense {
 }
 
 impl Dense {
+    /// From burn's module (`None` when the values cannot be read back).
+    pub(crate) fn from_burn(l: &burn::nn::Linear) -> Option<Dense> {
+        let [d_in, d_out] = l.weight.val().dims();
+        let b = match &l.bias {
+            Some(b) => super::floats(b.val())?,
+            None => vec![0.0; d_out],
+        };
+        Some(Dense { w: super::floats(l.weight.val())?, b, d_in, d_out })
+    }
+
     /// `x` `[n, d_in]` → `[n, d_out]`, ReLU applied when `relu`.
-    fn forward(&self, x: &[f32], n: usize, relu: bool) -> Vec<f32> {
+    pub(crate) fn forward(&self, x: &[f32], n: usize, relu: bool) -> Vec<f32> {
         let mut y = vec![0.0; n * self.d_out];
         gemm(n, self.d_in, self.d_out, x, self.d_in, &self.w, &mut y, self.d_out);
         for row in y.chunks_exact_mut(self.d_out) {

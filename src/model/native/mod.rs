@@ -5,25 +5,33 @@
 //! Why: burn-flex makes every convolution's input contiguous NCHW, copies it to NHWC, runs im2col
 //! and a gemm and scatters the result back to NCHW — per layer (docs/PROFILE.md: the copies,
 //! im2col and allocations were half the forward). Here activations stay NHWC from the inputs to
-//! the outputs, im2col is tiled so that each tile is packed by the gemm while still in cache,
-//! bias and ReLU run in the tile's own pass, the branches of each concatenation write straight
-//! into their channel slice, and nearest up-sampling writes into its slice too. The gemm is
+//! the outputs, the 3×3 stride-1 convolutions read a zero-padded slab of their input rows as a
+//! sliding window (no im2col; the strided ones tile their im2col so that each tile is packed by
+//! the gemm while still in cache), bias and ReLU run in the tile's own pass, the activation
+//! buffers come from a [`Pool`] that the previous forward gave them back to, the branches of
+//! each concatenation write straight into their channel slice, and nearest up-sampling writes
+//! into its slice too. The gemm is
 //! `matrixmultiply`'s (through nalgebra's strided views: no `unsafe` here), rows split across
 //! rayon's threads.
 //!
 //! The trajectory header runs here too ([`NativeHeader`]): rotated bilinear crops of the
 //! channels-last features, the crops' convolutions, the linear layers as gemms.
 //!
-//! burn stays the reference (the tests hold this path within 1e-5 of it), the training path, the
-//! GPU path, and the radar MLPs (sparse slots), which run on burn either way. The config's
-//! `cpu_engine` picks the path for `device: cpu` (`native`, the default, or `burn`).
+//! The radar feature module runs here too ([`NativeRadar`]): its MLPs on the associated slots
+//! where the features stage left them, no upload, the output channels-last.
+//!
+//! burn stays the reference (the tests hold this path within 1e-5 of it), the training path and
+//! the GPU path. The config's `cpu_engine` picks the path for `device: cpu` (`native`, the
+//! default, or `burn`).
 
 mod conv;
 mod gemm;
 mod header;
+mod radar;
 
-pub use conv::{Act, ConvLayer, View};
+pub use conv::{Act, ConvLayer, Pool, View};
 pub use header::{HeaderOutput, NativeHeader};
+pub use radar::NativeRadar;
 
 use conv::{add_resized, relu, resize_into};
 
@@ -46,8 +54,9 @@ impl Layer {
     fn out_hw(&self, h: usize, w: usize) -> (usize, usize) {
         self.conv.out_hw(h, w)
     }
-    fn forward(&self, x: View<'_>) -> Act {
-        self.conv.forward(x, self.relu)
+    fn forward(&self, x: View<'_>, pool: &Pool) -> Act {
+        let (h, w) = self.out_hw(x.h, x.w);
+        self.conv.forward_in(x, self.relu, pool.act(h, w, self.conv.cout))
     }
     fn forward_into(&self, x: View<'_>, dst: &mut Act, off: usize) {
         let ldc = dst.c;
@@ -67,10 +76,11 @@ struct Block {
 
 impl Block {
     /// The block on its three inputs (the same view three times but for block 1), at `x1`'s size.
-    fn forward(&self, x1: View<'_>, x2: View<'_>, x4: View<'_>) -> Act {
+    fn forward(&self, x1: View<'_>, x2: View<'_>, x4: View<'_>, pool: &Pool) -> Act {
         let (h, w) = self.b1.out_hw(x1.h, x1.w);
         let b = self.branch;
-        let mut cat = Act::zeros(h, w, 3 * b);
+        // Every channel of the concatenation is written by one of the three branches.
+        let mut cat = pool.act(h, w, 3 * b);
         self.b1.forward_into(x1, &mut cat, 0);
         let branch_into = |layers: &[&Layer], x: View<'_>, cat: &mut Act, off: usize| {
             // Straight into the slice when no resizing is needed; else through a temporary.
@@ -80,20 +90,29 @@ impl Block {
                 let last = i + 1 == layers.len();
                 if last && l.out_hw(input.h, input.w) == (h, w) {
                     l.forward_into(input, cat, off);
+                    if let Some(t) = t {
+                        pool.give_act(t);
+                    }
                     return;
                 }
-                t = Some(l.forward(input));
+                let next = l.forward(input, pool);
+                if let Some(t) = t.replace(next) {
+                    pool.give_act(t);
+                }
             }
             let t = t.expect("at least one layer");
             let ldc = cat.c;
             resize_into(t.view(), h, w, &mut cat.data, ldc, off);
+            pool.give_act(t);
         };
         branch_into(&[&self.b2], x2, &mut cat, b);
         match &self.b4b {
             Some(l) => branch_into(&[&self.b4a, l], x4, &mut cat, 2 * b),
             None => branch_into(&[&self.b4a], x4, &mut cat, 2 * b),
         }
-        self.fuse.forward(cat.view())
+        let out = self.fuse.forward(cat.view(), pool);
+        pool.give_act(cat);
+        out
     }
 }
 
@@ -102,6 +121,7 @@ impl Block {
 pub struct NativeDense {
     lidar: [Layer; 3],
     map: [Layer; 3],
+    radar: Option<NativeRadar>,
     radar_down: Vec<Layer>,
     block1: Block,
     down2: Layer,
@@ -113,6 +133,8 @@ pub struct NativeDense {
     det_out: Layer,
     radar_channels: usize,
     header: NativeHeader,
+    /// Activation buffers reused from one forward to the next.
+    pool: Pool,
 }
 
 /// The dense network's outputs, channels-last.
@@ -146,20 +168,20 @@ impl NativeDense {
         };
         let radar_down = p.radar_down.iter().map(|c| layer(*c, true)).collect::<Option<Vec<_>>>()?;
         let radar_channels = radar_down.first().map_or(0, |l| l.conv.cin);
+        let radar = match p.radar {
+            Some(m) => Some(NativeRadar::from_burn(m)?),
+            None => None,
+        };
+        if radar.as_ref().map_or(0, NativeRadar::output_dim) != radar_channels {
+            return None;
+        }
         let header = {
             let hp = net.header_parts();
             let c1 = ConvLayer::from_burn(hp.c1)?;
             let c2 = ConvLayer::from_burn(hp.c2)?;
             let (h1, w1) = c1.out_hw(hp.roi_samples, hp.roi_samples);
             let (h2, w2) = c2.out_hw(h1, w1);
-            let dense = |l: &burn::nn::Linear| -> Option<header::Dense> {
-                let [d_in, d_out] = l.weight.val().dims();
-                let b = match &l.bias {
-                    Some(b) => floats(b.val())?,
-                    None => vec![0.0; d_out],
-                };
-                Some(header::Dense { w: floats(l.weight.val())?, b, d_in, d_out })
-            };
+            let dense = header::Dense::from_burn;
             let mut fc = dense(hp.fc)?;
             if fc.d_in != h2 * w2 * c2.cout {
                 return None;
@@ -174,6 +196,7 @@ impl NativeDense {
         Some(NativeDense {
             lidar: three(p.lidar, true)?,
             map: three(p.map, true)?,
+            radar,
             radar_down,
             block1: block(p.block1)?,
             down2: layer(p.down2, true)?,
@@ -185,6 +208,7 @@ impl NativeDense {
             det_out: layer(p.det_out, false)?,
             radar_channels,
             header,
+            pool: Pool::default(),
         })
     }
 
@@ -204,7 +228,8 @@ impl NativeDense {
         let (lp, mp) = (self.lidar[i - 1].conv.cout, self.map[i - 1].conv.cout);
         let (lc, mc) = (self.lidar[i].conv.cout, self.map[i].conv.cout);
         let (h, w) = self.lidar[i].out_hw(prev.h, prev.w);
-        let mut x = Act::zeros(h, w, lc + mc + r);
+        // Every channel written by one of the stems.
+        let mut x = self.pool.act(h, w, lc + mc + r);
         self.lidar[i].forward_into(prev.slice(0, lp), &mut x, 0);
         self.map[i].forward_into(prev.slice(lp, mp), &mut x, lc);
         if r > 0 {
@@ -213,52 +238,81 @@ impl NativeDense {
         x
     }
 
-    /// The dense forward of one frame's built inputs, as `Pipeline::run` does it: the radar MLPs
-    /// of `net` (burn) on the inputs' associated slots, then [`Self::forward`] on the rasters.
-    pub fn forward_bev(&self, net: &LiRaNet, inputs: &BevInputs, device: &burn::prelude::Device) -> DenseOutput {
-        let radar = crate::model::input::radar_batch(&[inputs], device).and_then(|rb| net.radar_features(&rb));
+    /// The radar feature module (`None` when the network has no radar).
+    pub fn radar(&self) -> Option<&NativeRadar> {
+        self.radar.as_ref()
+    }
+
+    /// The dense forward of one frame's built inputs, as `Pipeline::run` does it: the radar
+    /// module on the inputs' associated slots, then [`Self::forward`] on the rasters.
+    pub fn forward_bev(&self, inputs: &BevInputs) -> DenseOutput {
+        let radar = match (&self.radar, crate::model::input::radar_slots(&[inputs])) {
+            (Some(module), Some(slots)) => module.forward(&slots),
+            _ => None,
+        };
         let (l, m) = (&inputs.lidar, &inputs.map);
-        self.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref().map(|(v, s)| (v.as_slice(), *s)))
+        let out = self.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref());
+        if let (Some(module), Some(a)) = (&self.radar, radar) {
+            module.recycle(a);
+        }
+        out
+    }
+
+    /// Gives a forward's outputs back for the next forward to reuse (optional: without it the
+    /// next forward allocates two buffers afresh).
+    pub fn recycle(&self, out: DenseOutput) {
+        self.pool.give_act(out.det);
+        self.pool.give_act(out.features);
+    }
+
+    /// Buffers kept for the next forward now.
+    pub fn pooled_buffers(&self) -> usize {
+        self.pool.kept()
     }
 
     /// The dense forward of [`LiRaNet::forward`] for one frame: `lidar` `[L·Z, h, w]` and `map`
     /// `[C, h, w]` channels-first (as the features stage makes them), `radar` the radar feature
-    /// module's output `[R, hr, wr]` channels-first (`None` without radar).
-    pub fn forward(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: Option<(&[f32], [usize; 3])>) -> DenseOutput {
-        let xl = Act::from_chw(lidar, lidar_chw[0], lidar_chw[1], lidar_chw[2]);
-        let xm = Act::from_chw(map, map_chw[0], map_chw[1], map_chw[2]);
+    /// module's output `[hr, wr, R]` ([`NativeRadar::forward`]; `None` without radar).
+    pub fn forward(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: Option<&Act>) -> DenseOutput {
+        let pool = &self.pool;
+        let chw = |data: &[f32], [c, h, w]: [usize; 3]| Act::from_chw_in(data, c, h, w, pool.take(c * h * w));
+        let (xl, xm) = (chw(lidar, lidar_chw), chw(map, map_chw));
         let r = if radar.is_some() { self.radar_channels } else { 0 };
         let (l1c, m1c) = (self.lidar[0].conv.cout, self.map[0].conv.cout);
         // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
         let (h1, w1) = self.lidar[0].out_hw(xl.h, xl.w);
-        let mut x1 = Act::zeros(h1, w1, l1c + m1c + r);
+        let mut x1 = pool.act(h1, w1, l1c + m1c + r); // every channel written below
         self.lidar[0].forward_into(xl.view(), &mut x1, 0);
         self.map[0].forward_into(xm.view(), &mut x1, l1c);
-        if let Some((data, [rc, rh, rw])) = radar {
-            let ra = Act::from_chw(data, rc, rh, rw);
+        if let Some(ra) = radar {
+            assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
             let ldc = x1.c;
             resize_into(ra.view(), h1, w1, &mut x1.data, ldc, l1c + m1c);
         }
         let x2 = self.next_scale(1, &x1, r);
         let x3 = self.next_scale(2, &x2, r);
-        drop((xl, xm));
-        let b1 = self.block1.forward(x1.view(), x2.view(), x3.view());
-        drop((x1, x2, x3));
-        let d2 = self.down2.forward(b1.view());
-        let b2 = self.block2.forward(d2.view(), d2.view(), d2.view());
-        drop(d2);
-        let d3 = self.down3.forward(b2.view());
-        let b3 = self.block3.forward(d3.view(), d3.view(), d3.view());
-        drop(d3);
+        let give = |a: Act| pool.give_act(a);
+        give(xl);
+        give(xm);
+        let b1 = self.block1.forward(x1.view(), x2.view(), x3.view(), pool);
+        [x1, x2, x3].into_iter().for_each(give);
+        let d2 = self.down2.forward(b1.view(), pool);
+        let b2 = self.block2.forward(d2.view(), d2.view(), d2.view(), pool);
+        give(d2);
+        let d3 = self.down3.forward(b2.view(), pool);
+        let b3 = self.block3.forward(d3.view(), d3.view(), d3.view(), pool);
+        give(d3);
         // Feature pyramid: p2 = lateral2(b2) + up(lateral3(b3)); p1 = relu(lateral1(b1) + up(p2)).
-        let p3 = self.lateral[2].forward(b3.view());
-        let mut p2 = self.lateral[1].forward(b2.view());
+        let p3 = self.lateral[2].forward(b3.view(), pool);
+        let mut p2 = self.lateral[1].forward(b2.view(), pool);
         add_resized(&mut p2, &p3);
-        let mut p1 = self.lateral[0].forward(b1.view());
+        let mut p1 = self.lateral[0].forward(b1.view(), pool);
         add_resized(&mut p1, &p2);
         relu(&mut p1);
-        let hidden = self.det_hidden.forward(p1.view());
-        let det = self.det_out.forward(hidden.view());
+        [b1, b2, b3, p3, p2].into_iter().for_each(give);
+        let hidden = self.det_hidden.forward(p1.view(), pool);
+        let det = self.det_out.forward(hidden.view(), pool);
+        give(hidden);
         DenseOutput { det, features: p1 }
     }
 }
@@ -308,9 +362,15 @@ mod tests {
             let (det, feats) = net.forward(lt, (radar > 0).then_some(&rb), mt);
             let want_det = det.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
             let want_feats = feats.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
-            let radar_out = net.radar_features(&rb);
-            let radar_in = radar_out.as_ref().map(|(v, s)| (v.as_slice(), *s));
-            let out = native.forward(&lidar, [10, h, w], &map, [3, h, w], if radar > 0 { radar_in } else { None });
+            let radar_out = net.radar_features(&rb).map(|(v, [c, rh, rw])| Act::from_chw(&v, c, rh, rw));
+            let radar_in = if radar > 0 { radar_out.as_ref() } else { None };
+            // A first forward on other inputs, its outputs recycled: the pool then hands the
+            // second forward buffers full of the first one's values, none of which may survive.
+            let other: Vec<f32> = lidar.iter().map(|v| 3.0 - 2.0 * v).collect();
+            let first = native.forward(&other, [10, h, w], &map, [3, h, w], radar_in);
+            native.recycle(first);
+            assert!(native.pooled_buffers() >= 2, "the outputs went back to the pool ({} kept)", native.pooled_buffers());
+            let out = native.forward(&lidar, [10, h, w], &map, [3, h, w], radar_in);
             let (dd, df) = (max_diff(&out.det.to_chw(), &want_det), max_diff(&out.features.to_chw(), &want_feats));
             assert!(dd <= 1e-5 && df <= 1e-5, "radar {radar}: detection map differs by {dd}, features by {df}");
             assert!(want_det.iter().any(|v| v.abs() > 1e-3), "a network that outputs zeros tests nothing");
