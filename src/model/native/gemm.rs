@@ -36,18 +36,76 @@ fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &m
         }
         return;
     }
-    if !add && (m <= 5 || n <= 5 || k <= 5) {
-        // Below nalgebra's threshold for handing the product to matrixmultiply its generic loops
-        // run; clear `c` so that nothing there can leak into the result.
-        for i in 0..m {
-            c[i * ldc..i * ldc + n].fill(0.0);
+    if m <= 5 || n <= 5 || k <= 5 {
+        // Below nalgebra's threshold for handing the product to matrixmultiply (any side ≤ 5) its
+        // generic column loops would run, slowly for many rows (the radar module's last layer:
+        // thousands of cells × 4 channels): plain loops instead. Few columns: dot products of
+        // each row of `a` with each column of `b` (transposed once, 8 partial sums per dot so
+        // that the loop vectorises); else rows of `c` accumulated from rows of `b`.
+        if n <= 5 && m > 5 && k > 5 {
+            // Many rows, few columns (the radar convolutions' and the radar module's 4 outputs):
+            // `b` padded with zero columns to 8 so that matrixmultiply takes it, into a
+            // temporary from which the `n` real columns are copied or added.
+            const NP: usize = 8;
+            let mut bp = vec![0.0; k * NP];
+            for (dst, src) in bp.chunks_exact_mut(NP).zip(b.chunks_exact(n)) {
+                dst[..n].copy_from_slice(src);
+            }
+            let mut t = vec![0.0; m * NP];
+            product(m, k, NP, a, lda, &bp, &mut t, NP, false);
+            for (i, row) in t.chunks_exact(NP).enumerate() {
+                let crow = &mut c[i * ldc..i * ldc + n];
+                if add {
+                    crow.iter_mut().zip(row).for_each(|(d, v)| *d += *v);
+                } else {
+                    crow.copy_from_slice(&row[..n]);
+                }
+            }
+            return;
         }
+        if n <= 5 {
+            let bt: Vec<f32> = (0..n * k).map(|i| b[(i % k) * n + i / k]).collect();
+            for i in 0..m {
+                let arow = &a[i * lda..i * lda + k];
+                for (j, col) in bt.chunks_exact(k).enumerate() {
+                    let dst = &mut c[i * ldc + j];
+                    let d = dot(arow, col);
+                    *dst = if add { *dst + d } else { d };
+                }
+            }
+            return;
+        }
+        for i in 0..m {
+            let crow = &mut c[i * ldc..i * ldc + n];
+            if !add {
+                crow.fill(0.0);
+            }
+            for (p, &av) in a[i * lda..i * lda + k].iter().enumerate() {
+                for (cv, bv) in crow.iter_mut().zip(&b[p * n..(p + 1) * n]) {
+                    *cv += av * *bv;
+                }
+            }
+        }
+        return;
     }
     let at = DMatrixView::<f32, U1, Dyn>::from_slice_with_strides_generic(a, Dyn(k), Dyn(m), U1, Dyn(lda));
     let bt = DMatrixView::<f32, U1, Dyn>::from_slice_with_strides_generic(b, Dyn(n), Dyn(k), U1, Dyn(n));
     let mut ct = DMatrixViewMut::<f32, U1, Dyn>::from_slice_with_strides_generic(c, Dyn(n), Dyn(m), U1, Dyn(ldc));
     // beta = 0: `c` is never read (nalgebra's and matrixmultiply's contract).
     ct.gemm(1.0, &bt, &at, if add { 1.0 } else { 0.0 });
+}
+
+/// `Σ x[i]·y[i]` over eight interleaved partial sums.
+fn dot(x: &[f32], y: &[f32]) -> f32 {
+    let mut acc = [0f32; 8];
+    let (xc, yc) = (x.chunks_exact(8), y.chunks_exact(8));
+    let tail: f32 = xc.remainder().iter().zip(yc.remainder()).map(|(a, b)| a * b).sum();
+    for (a, b) in xc.zip(yc) {
+        for l in 0..8 {
+            acc[l] += a[l] * b[l];
+        }
+    }
+    acc.iter().sum::<f32>() + tail
 }
 
 #[cfg(test)]
@@ -86,7 +144,7 @@ mod tests {
     /// strides larger than the rows; the padding of `c` is untouched.
     #[test]
     fn matches_the_triple_loop_with_strides() {
-        for &(m, k, n, lda, ldc) in &[(37, 29, 11, 31, 16), (300, 270, 32, 270, 32), (4, 3, 2, 5, 7), (64, 9, 24, 12, 72), (1, 1, 1, 1, 1)] {
+        for &(m, k, n, lda, ldc) in &[(37, 29, 11, 31, 16), (300, 270, 32, 270, 32), (4, 3, 2, 5, 7), (64, 9, 24, 12, 72), (1, 1, 1, 1, 1), (500, 6, 4, 6, 9), (700, 40, 4, 40, 4), (3, 200, 30, 200, 30)] {
             let a: Vec<f32> = (0..(m - 1) * lda + k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
             let b: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
             let mut c = vec![f32::NAN; (m - 1) * ldc + n + 3];
