@@ -31,14 +31,16 @@ fn for_chunks(data: &mut [f32], len: usize, f: impl Fn(usize, &mut [f32]) + Sync
 
 /// Buffers kept from one forward for the next, so that a steady stream of runs allocates (and
 /// zero-fills, and page-faults) nothing for its activations: each forward asks for the same
-/// sizes in the same order, and gets back what the previous one gave. The contents of a taken
-/// buffer are whatever was there before; every caller in this module writes all of it before
-/// reading any (tested: a second forward on other inputs equals burn's).
+/// sizes in the same order and gets back, size for size, what the previous one gave (a buffer
+/// is only handed out for exactly its own size, so the pool settles at the forward's peak set
+/// of buffers and cannot fill with misfits). The contents of a taken buffer are whatever was
+/// there before; every caller in this module writes all of it before reading any (tested: a
+/// second forward on other inputs equals burn's).
 #[derive(Debug, Default)]
 pub struct Pool(std::sync::Mutex<Vec<Vec<f32>>>);
 
-/// Buffers a pool keeps at most (the dense forward uses about 20 at once).
-const POOL_BUFFERS: usize = 64;
+/// Buffers a pool keeps at most (the dense forward uses about 20); past it the oldest goes.
+const POOL_BUFFERS: usize = 48;
 
 impl Clone for Pool {
     /// A new, empty pool (buffers are not shared between copies of a network).
@@ -52,17 +54,11 @@ impl Pool {
         self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
-    /// `len` floats of unspecified value: the smallest kept buffer that holds them, else a new
-    /// one.
+    /// `len` floats of unspecified value: a kept buffer of exactly that size, else a new one.
     pub fn take(&self, len: usize) -> Vec<f32> {
         let mut kept = self.lock();
-        let best = kept.iter().enumerate().filter(|(_, v)| v.len() >= len).min_by_key(|(_, v)| v.len()).map(|(i, _)| i);
-        match best {
-            Some(i) => {
-                let mut v = kept.swap_remove(i);
-                v.truncate(len);
-                v
-            }
+        match kept.iter().rposition(|v| v.len() == len) {
+            Some(i) => kept.swap_remove(i),
             None => {
                 drop(kept);
                 vec![0.0; len]
@@ -75,17 +71,16 @@ impl Pool {
         Act { h, w, c, data: self.take(h * w * c) }
     }
 
-    /// Keeps `v` for a later [`Self::take`] (its whole capacity).
-    pub fn give(&self, mut v: Vec<f32>) {
-        if v.capacity() == 0 {
+    /// Keeps `v` for a later [`Self::take`] of its length.
+    pub fn give(&self, v: Vec<f32>) {
+        if v.is_empty() {
             return;
         }
-        let cap = v.capacity();
-        v.resize(cap, 0.0); // filled once, the first time a buffer comes back shorter than it is
         let mut kept = self.lock();
-        if kept.len() < POOL_BUFFERS {
-            kept.push(v);
+        if kept.len() >= POOL_BUFFERS {
+            kept.remove(0);
         }
+        kept.push(v);
     }
 
     /// Keeps an activation's buffer.
@@ -96,6 +91,29 @@ impl Pool {
     /// Buffers kept now.
     pub fn kept(&self) -> usize {
         self.lock().len()
+    }
+}
+
+/// One buffer that only grows, for a size that changes from frame to frame (the radar module's
+/// per-cell sums follow the number of associated cells): after the largest frame so far, no
+/// frame allocates.
+#[derive(Debug, Default)]
+pub struct Scratch(std::sync::Mutex<Vec<f32>>);
+
+impl Clone for Scratch {
+    /// A new, empty buffer.
+    fn clone(&self) -> Scratch {
+        Scratch::default()
+    }
+}
+
+impl Scratch {
+    /// `f` on `len` zeros (the buffer's first `len` floats, cleared).
+    pub fn zeros<R>(&self, len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
+        let mut v = self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        v.clear();
+        v.resize(len, 0.0);
+        f(&mut v[..])
     }
 }
 
@@ -566,6 +584,30 @@ mod tests {
             resize_into(a.view(), oh, ow, &mut dst, c, 0);
             assert_eq!(Act { h: oh, w: ow, c, data: dst }.to_chw(), want, "[{c},{h},{w}] -> [{oh},{ow}]");
         }
+    }
+
+    /// A buffer comes back only for its own size (so misfits cannot pile up), the most recently
+    /// given first; the pool keeps at most `POOL_BUFFERS`; a scratch buffer is zeros each time.
+    #[test]
+    fn pool_hands_buffers_back_by_exact_size() {
+        let pool = Pool::default();
+        let mut a = pool.take(10);
+        a[3] = 7.0;
+        let ptr = a.as_ptr();
+        pool.give(a);
+        let b = pool.take(5);
+        assert_eq!((b.len(), pool.kept()), (5, 1), "a 10-float buffer is not handed out for 5");
+        let c = pool.take(10);
+        assert_eq!((c.as_ptr(), c[3], pool.kept()), (ptr, 7.0, 0), "the same buffer, as it was left");
+        for n in 1..=POOL_BUFFERS + 5 {
+            pool.give(vec![0.0; n]);
+        }
+        assert_eq!(pool.kept(), POOL_BUFFERS);
+        assert_eq!(pool.take(1).len(), 1);
+        assert_eq!(pool.kept(), POOL_BUFFERS, "the oldest (size 1) went: the 1-float buffer was new");
+        let s = Scratch::default();
+        s.zeros(4, |v| v.copy_from_slice(&[1.0, 2.0, 3.0, 4.0]));
+        assert_eq!(s.zeros(6, |v| v.to_vec()), vec![0.0; 6]);
     }
 
     #[test]

@@ -11,7 +11,7 @@
 
 use rayon::prelude::*;
 
-use super::conv::{Act, Pool};
+use super::conv::{Act, Pool, Scratch};
 use super::header::Dense;
 use crate::model::input::RadarSlots;
 use crate::model::radar::RadarFeatures;
@@ -28,8 +28,10 @@ pub struct NativeRadar {
     t2: Dense,
     /// The temporal MLP on an all-zero input: the value of every cell without slots.
     background: Vec<f32>,
-    /// The output and the concatenation's buffers, reused from one frame to the next.
+    /// The output's buffer, reused from one frame to the next.
     pool: Pool,
+    /// The per-cell concatenation `[U, M·C]` (U changes from frame to frame).
+    cat: Scratch,
 }
 
 impl NativeRadar {
@@ -44,7 +46,7 @@ impl NativeRadar {
             return None;
         }
         let background = t2.forward(&t1.forward(&vec![0.0; t1.d_in], 1, true), 1, false);
-        Some(NativeRadar { spatial, t1, t2, background, pool: Pool::default() })
+        Some(NativeRadar { spatial, t1, t2, background, pool: Pool::default(), cat: Scratch::default() })
     }
 
     /// Output channels R.
@@ -95,27 +97,26 @@ impl NativeRadar {
                 Some(l2.forward(&l1.forward(f, s, true), s, false))
             })
             .collect();
-        let mut cat = self.pool.take(u * ms * c);
-        cat.fill(0.0);
-        for (m, g) in per_sweep.into_iter().enumerate() {
-            let g = g?;
-            let (_, cell) = slots.sweep(m);
-            for (row, &a) in g.chunks_exact(c).zip(cell) {
-                let dst = &mut cat[a as usize * ms * c + m * c..][..c];
-                for (d, v) in dst.iter_mut().zip(row) {
-                    *d += *v;
+        let per_sweep: Option<Vec<Vec<f32>>> = per_sweep.into_iter().collect();
+        let per_sweep = per_sweep?;
+        let fused: Vec<f32> = self.cat.zeros(u * ms * c, |cat| {
+            for (m, g) in per_sweep.iter().enumerate() {
+                let (_, cell) = slots.sweep(m);
+                for (row, &a) in g.chunks_exact(c).zip(cell) {
+                    let dst = &mut cat[a as usize * ms * c + m * c..][..c];
+                    for (d, v) in dst.iter_mut().zip(row) {
+                        *d += *v;
+                    }
                 }
             }
-        }
-        // Temporal on the active cells, in parallel chunks.
-        let fused: Vec<f32> = cat
-            .par_chunks(CELLS_PER_CHUNK * ms * c)
-            .flat_map_iter(|chunk| {
-                let n = chunk.len() / (ms * c);
-                self.t2.forward(&self.t1.forward(chunk, n, true), n, false)
-            })
-            .collect();
-        self.pool.give(cat);
+            // Temporal on the active cells, in parallel chunks.
+            cat.par_chunks(CELLS_PER_CHUNK * ms * c)
+                .flat_map_iter(|chunk| {
+                    let n = chunk.len() / (ms * c);
+                    self.t2.forward(&self.t1.forward(chunk, n, true), n, false)
+                })
+                .collect()
+        });
         // Scattered as burn does it: background + (fused − background).
         for (row, &flat) in fused.chunks_exact(r).zip(cells) {
             let dst = &mut out.data[flat as usize * r..][..r];
