@@ -6,8 +6,9 @@
 #
 #   scripts/soak.sh [MINUTES]
 #
-# Fails (exit 1) when resident memory grows by >= 1 % after the first minute (tests/c/soak.c says
-# how it is sampled), on any error, or — for runs of 30 minutes or more — when the p50 or p99 of
+# Fails (exit 1) when malloc's live bytes grow by >= 1 % after the first minute, when — for runs
+# of 30 minutes or more — resident memory does (tests/c/soak.c says how both are sampled), on any
+# error, or — again for runs of 30 minutes or more — when the p50 or p99 of
 # liranet_run's wall time in the last 10 minutes differs by more than 5 % from the first 10.
 # Shorter runs (the two-minute version of the test command) report latency without gating it: a
 # 24 s window on a shared CI machine measures the machine's other load more than the library
@@ -40,6 +41,17 @@ elif python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) >= 30 else 1)" "$M
 else
   GATE=off
 fi
+# Resident memory: gated at 1 % for runs of 30 minutes or more; shorter runs report it and gate
+# malloc's live bytes (always gated at 1 %) instead: a two-minute run cannot tell one step of the
+# heap's high-water mark (a stalled host, more blocks live at once than before) from growth, and
+# the live bytes are what a leak moves (docs/SOAK.md). LIRANET_SOAK_RSS_GATE overrides either.
+if [ -n "${LIRANET_SOAK_RSS_GATE:-}" ]; then
+  RSS_GATE=$LIRANET_SOAK_RSS_GATE
+elif [ "$GATE" = off ] && [ -z "${LIRANET_SOAK_LATENCY_GATE:-}" ]; then
+  RSS_GATE=off
+else
+  RSS_GATE=1
+fi
 RECORDING=OFF
 if [ "${LIRANET_SOAK_RECORDING:-1}" != 0 ] && grep -q liranet_context_start_recording "$HEADER"; then
   RECORDING=ON
@@ -48,7 +60,7 @@ fi
 cmake -S tests/c -B "$BUILD/cmake" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release -DLIRANET_SANITIZE=OFF \
   -DLIRANET_SOAK_RECORDING=$RECORDING >/dev/null
 cmake --build "$BUILD/cmake" --target soak >/dev/null
-ARGS=(--model "$MODEL" --minutes "$MINUTES" --latency-gate "$GATE" --csv "$BUILD/soak-${MINUTES}min" --malloc "${LIRANET_SOAK_MALLOC:-realtime}")
+ARGS=(--model "$MODEL" --minutes "$MINUTES" --latency-gate "$GATE" --rss-gate "$RSS_GATE" --csv "$BUILD/soak-${MINUTES}min" --malloc "${LIRANET_SOAK_MALLOC:-realtime}")
 [ -n "${LIRANET_CONFIG:-}" ] && ARGS+=(--config "$LIRANET_CONFIG")
 if [ "$RECORDING" = ON ]; then
   rm -rf "$RECORD_DIR"
@@ -59,7 +71,7 @@ if [ "$RECORDING" = ON ]; then
 else
   echo "soak.sh: no recording (LIRANET_SOAK_RECORDING=0, or the installed header has no liranet_context_start_recording)"
 fi
-echo "soak.sh: $MINUTES min, latency gate $GATE, recording $RECORDING, log $BUILD/soak-${MINUTES}min.log"
+echo "soak.sh: $MINUTES min, latency gate $GATE, RSS gate $RSS_GATE, recording $RECORDING, log $BUILD/soak-${MINUTES}min.log"
 set +e
 "$BUILD/cmake/soak" "${ARGS[@]}" 2>&1 | tee "$BUILD/soak-${MINUTES}min.log"
 rc=${PIPESTATUS[0]}

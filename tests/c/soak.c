@@ -1,6 +1,6 @@
 /* Soak test (issue 11, point 7): a long stream pushed through the C ABI in real time.
  *
- *   soak --model WEIGHTS [--minutes M] [--config JSON] [--record-dir DIR] [--latency-gate PCT|off]
+ *   soak --model WEIGHTS [--minutes M] [--config JSON] [--record-dir DIR] [--latency-gate PCT|off] [--rss-gate PCT|off]
  *        [--csv PREFIX] [--rotate-every S] [--malloc realtime|default]
  *
  * --malloc realtime (the default) sets glibc's allocator as a real-time host does before it
@@ -34,8 +34,10 @@
  * the run when it is shorter than 2 minutes) and at the end, errors (any status other than OK,
  * from any call; LIRANET_STATUS_NO_DATA counts only after the first successful run), p50/p99 of the liranet_run wall time in the first and last
  * window (10 minutes, or 20 % of a run shorter than 50 minutes). Exit status 1 when RSS grew by
- * >= 1 %, on any error, or when a p50/p99 differs by more than PCT % between the windows (default
- * 5; "off" reports latency without gating it); 2 on bad usage or setup failure. */
+ * the --rss-gate percentage or more (default 1; "off" reports it without gating it), when
+ * malloc's live bytes (mallinfo2's in-use total, the leak signal) grew by 1 % or more, on any
+ * error, or when a p50/p99 differs by more than PCT % between the windows (default 5; "off"
+ * reports latency without gating it); 2 on bad usage or setup failure. */
 #define _GNU_SOURCE
 #include <liranet.h>
 
@@ -710,7 +712,7 @@ static long long file_bytes(const char *path) {
 #endif
 
 int main(int argc, char **argv) {
-  double minutes = 60.0, gate_pct = 5.0;
+  double minutes = 60.0, gate_pct = 5.0, rss_gate_pct = 1.0;
   int malloc_realtime = 1;
   int64_t rotate_us = ROTATE_US;
   const char *model = NULL, *config = NULL, *record_dir = NULL, *csv = NULL;
@@ -723,6 +725,9 @@ int main(int argc, char **argv) {
       config = argv[++i];
     } else if (strcmp(argv[i], "--record-dir") == 0 && i + 1 < argc) {
       record_dir = argv[++i];
+    } else if (strcmp(argv[i], "--rss-gate") == 0 && i + 1 < argc) {
+      ++i;
+      rss_gate_pct = strcmp(argv[i], "off") == 0 ? -1.0 : atof(argv[i]);
     } else if (strcmp(argv[i], "--latency-gate") == 0 && i + 1 < argc) {
       ++i;
       gate_pct = strcmp(argv[i], "off") == 0 ? -1.0 : atof(argv[i]);
@@ -740,7 +745,7 @@ int main(int argc, char **argv) {
         return 2;
       }
     } else {
-      fprintf(stderr, "usage: %s --model WEIGHTS [--minutes M] [--config JSON] [--record-dir DIR] [--latency-gate PCT|off] [--csv PREFIX] [--rotate-every S] [--malloc realtime|default]\n",
+      fprintf(stderr, "usage: %s --model WEIGHTS [--minutes M] [--config JSON] [--record-dir DIR] [--latency-gate PCT|off] [--rss-gate PCT|off] [--csv PREFIX] [--rotate-every S] [--malloc realtime|default]\n",
               argv[0]);
       return 2;
     }
@@ -982,9 +987,20 @@ int main(int argc, char **argv) {
   (void)checksum;
 
   int fail = 0;
-  if (!(growth < 1.0)) {
-    printf("FAIL: RSS grew by %.2f %% (limit 1 %%)\n", growth);
-    fail = 1;
+  if (rss_gate_pct >= 0.0) {
+    if (!(growth < rss_gate_pct)) {
+      printf("FAIL: RSS grew by %.2f %% (limit %.1f %%)\n", growth, rss_gate_pct);
+      fail = 1;
+    }
+  } else {
+    printf("RSS: reported, not gated (--rss-gate off)\n");
+  }
+  if (used_base > 0.0) {
+    double live_growth = 100.0 * (used_end - used_base) / used_base;
+    if (!(live_growth < 1.0)) {
+      printf("FAIL: malloc's live bytes grew by %.2f %% (limit 1 %%)\n", live_growth);
+      fail = 1;
+    }
   }
   if (errors != 0 || n_runs == 0) {
     printf("FAIL: %lld errors, %zu runs\n", (long long)errors, n_runs);
