@@ -34,24 +34,15 @@ RECORD_DIR=${LIRANET_SOAK_RECORD_DIR:-$BUILD/recordings}
 MODEL=${LIRANET_MODEL:-$ROOT/models/liranet-compact.safetensors}
 HEADER=$PREFIX/include/liranet.h
 [ -f "$HEADER" ] || { echo "no installed liranet at $PREFIX (set LIRANET_PREFIX)" >&2; exit 2; }
-if [ -n "${LIRANET_SOAK_LATENCY_GATE:-}" ]; then
-  GATE=$LIRANET_SOAK_LATENCY_GATE
-elif python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) >= 30 else 1)" "$MINUTES"; then
-  GATE=5
-else
-  GATE=off
-fi
+LONG=0
+python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) >= 30 else 1)" "$MINUTES" && LONG=1
+if [ "$LONG" = 1 ]; then GATE=5 RSS_GATE=1; else GATE=off RSS_GATE=off; fi
+GATE=${LIRANET_SOAK_LATENCY_GATE:-$GATE}
 # Resident memory: gated at 1 % for runs of 30 minutes or more; shorter runs report it and gate
 # malloc's live bytes (always gated at 1 %) instead: a two-minute run cannot tell one step of the
 # heap's high-water mark (a stalled host, more blocks live at once than before) from growth, and
 # the live bytes are what a leak moves (docs/SOAK.md). LIRANET_SOAK_RSS_GATE overrides either.
-if [ -n "${LIRANET_SOAK_RSS_GATE:-}" ]; then
-  RSS_GATE=$LIRANET_SOAK_RSS_GATE
-elif [ "$GATE" = off ] && [ -z "${LIRANET_SOAK_LATENCY_GATE:-}" ]; then
-  RSS_GATE=off
-else
-  RSS_GATE=1
-fi
+RSS_GATE=${LIRANET_SOAK_RSS_GATE:-$RSS_GATE}
 RECORDING=OFF
 if [ "${LIRANET_SOAK_RECORDING:-1}" != 0 ] && grep -q liranet_context_start_recording "$HEADER"; then
   RECORDING=ON

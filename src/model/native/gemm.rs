@@ -39,9 +39,7 @@ fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &m
     if m <= 5 || n <= 5 || k <= 5 {
         // Below nalgebra's threshold for handing the product to matrixmultiply (any side ≤ 5) its
         // generic column loops would run, slowly for many rows (the radar module's last layer:
-        // thousands of cells × 4 channels): plain loops instead. Few columns: dot products of
-        // each row of `a` with each column of `b` (transposed once, 8 partial sums per dot so
-        // that the loop vectorises); else rows of `c` accumulated from rows of `b`.
+        // thousands of cells × 4 channels).
         if n <= 5 && m > 5 && k > 5 {
             // Many rows, few columns (the radar convolutions' and the radar module's 4 outputs):
             // `b` padded with zero columns to 8 so that matrixmultiply takes it, into a
@@ -63,18 +61,8 @@ fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &m
             }
             return;
         }
-        if n <= 5 {
-            let bt: Vec<f32> = (0..n * k).map(|i| b[(i % k) * n + i / k]).collect();
-            for i in 0..m {
-                let arow = &a[i * lda..i * lda + k];
-                for (j, col) in bt.chunks_exact(k).enumerate() {
-                    let dst = &mut c[i * ldc + j];
-                    let d = dot(arow, col);
-                    *dst = if add { *dst + d } else { d };
-                }
-            }
-            return;
-        }
+        // Otherwise a few rows or a short inner dimension: rows of `c` accumulated from rows of
+        // `b`.
         for i in 0..m {
             let crow = &mut c[i * ldc..i * ldc + n];
             if !add {
@@ -93,19 +81,6 @@ fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &m
     let mut ct = DMatrixViewMut::<f32, U1, Dyn>::from_slice_with_strides_generic(c, Dyn(n), Dyn(m), U1, Dyn(ldc));
     // beta = 0: `c` is never read (nalgebra's and matrixmultiply's contract).
     ct.gemm(1.0, &bt, &at, if add { 1.0 } else { 0.0 });
-}
-
-/// `Σ x[i]·y[i]` over eight interleaved partial sums.
-fn dot(x: &[f32], y: &[f32]) -> f32 {
-    let mut acc = [0f32; 8];
-    let (xc, yc) = (x.chunks_exact(8), y.chunks_exact(8));
-    let tail: f32 = xc.remainder().iter().zip(yc.remainder()).map(|(a, b)| a * b).sum();
-    for (a, b) in xc.zip(yc) {
-        for l in 0..8 {
-            acc[l] += a[l] * b[l];
-        }
-    }
-    acc.iter().sum::<f32>() + tail
 }
 
 #[cfg(test)]
