@@ -108,6 +108,9 @@ pub struct Pipeline {
     /// Occupancy buffers handed back by [`Pipeline::recycle`]: reusing a warm buffer avoids the
     /// page faults of a fresh allocation (8× faster voxelisation on the paper grid).
     occupancy_pool: Mutex<Vec<Vec<f32>>>,
+    /// The other feature tensors' buffers handed back by [`Pipeline::recycle`] (radar graph,
+    /// map raster), reused by the next call.
+    spare: Mutex<crate::features::Spare>,
     model: RwLock<Option<Arc<Model>>>,
     decode: RwLock<DecodeConfig>,
     /// The newest reference time inputs were built for (`i64::MIN` before the first): a sensor
@@ -170,6 +173,7 @@ impl Pipeline {
             radar: Mutex::new(RadarBuffer::new(window, 4096)),
             map: RwLock::new(None),
             occupancy_pool: Mutex::new(Vec::new()),
+            spare: Mutex::new(crate::features::Spare::default()),
             model: RwLock::new(None),
             decode: RwLock::new(DecodeConfig { score_threshold: cfg.detection.score_threshold, ..DecodeConfig::default() }),
             newest_ref_us: AtomicI64::new(i64::MIN),
@@ -509,10 +513,16 @@ impl Pipeline {
 
     /// Hands a used set of inputs back so that its large buffers are reused by the next call.
     pub fn recycle(&self, inputs: BevInputs) {
-        let mut pool = lock(&self.occupancy_pool);
-        if pool.len() < POOL_SIZE {
-            pool.push(inputs.lidar.data);
+        {
+            let mut pool = lock(&self.occupancy_pool);
+            if pool.len() < POOL_SIZE {
+                pool.push(inputs.lidar.data);
+            }
         }
+        let mut spare = lock(&self.spare);
+        spare.give_i32s(inputs.radar.index.data);
+        spare.give_f32s(inputs.radar.features.data);
+        spare.give_f32s(inputs.map.data);
     }
 
     /// Builds the network inputs for reference time `t_ref` (µs).
@@ -619,13 +629,13 @@ impl Pipeline {
         let (in_grid, (graph, map_t)) = rayon::join(
             || lidar::voxelize_into(cfg, &lidar_slots, &mut occ),
             || {
-                let g = radar::build_graph(cfg, &radar_sweeps);
+                let mut spare = lock(&self.spare);
+                let g = radar::build_graph_in(cfg, &radar_sweeps, &mut spare);
+                let d = cfg.dims();
+                let buf = spare.f32s(cfg.map.channels * d.height * d.width);
                 let mt = match &map {
-                    Some(mp) => map::resample(cfg, mp, &reference),
-                    None => {
-                        let d = cfg.dims();
-                        Tensor::zeros(&[cfg.map.channels, d.height, d.width])
-                    }
+                    Some(mp) => map::resample_in(cfg, mp, &reference, buf),
+                    None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, buf),
                 };
                 (g, mt)
             },

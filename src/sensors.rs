@@ -146,9 +146,22 @@ impl Points {
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
     }
+    /// Room for at least `n` points, rounded up to a [`size_class`]: sweeps of slightly
+    /// different sizes then take blocks of the same few sizes, which a long-running heap reuses
+    /// exactly instead of splitting and growing (docs/SOAK.md).
     fn with_capacity(n: usize) -> Self {
+        let n = size_class(n);
         Points { x: Vec::with_capacity(n), y: Vec::with_capacity(n), z: Vec::with_capacity(n), value: Vec::with_capacity(n) }
     }
+}
+
+/// `n` rounded up to one of eight steps per power of two (at most 12.5 % more; exact up to 16).
+pub(crate) fn size_class(n: usize) -> usize {
+    if n <= 16 {
+        return n;
+    }
+    let step = 1usize << (usize::BITS - 1 - n.leading_zeros() - 3);
+    n.div_ceil(step) * step
 }
 
 fn check_count(n: usize, max: usize, what: &str) -> Result<()> {
@@ -404,6 +417,20 @@ mod tests {
             m[i * 5] = 1.0;
         }
         m
+    }
+
+    /// Eight classes per octave, never below `n`, at most 12.5 % above it.
+    #[test]
+    fn size_classes() {
+        assert_eq!([size_class(0), size_class(5), size_class(16)], [0, 5, 16]);
+        // 17..=31 in steps of 2 (2^4 / 8), 32..=63 in steps of 4.
+        assert_eq!([size_class(17), size_class(18), size_class(31), size_class(33), size_class(63)], [18, 18, 32, 36, 64]);
+        // 28 000 points: steps of 2^14 / 8 = 2048 → 28 672; all of 26 625..=28 672 share it.
+        assert_eq!([size_class(26_625), size_class(28_000), size_class(28_672), size_class(28_673)], [28_672, 28_672, 28_672, 30_720]);
+        for n in 1..5000 {
+            let c = size_class(n);
+            assert!(c >= n && c as f64 <= n as f64 * 1.125, "{n} -> {c}");
+        }
     }
 
     #[test]

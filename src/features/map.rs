@@ -37,9 +37,14 @@ fn sample(m: &MapRaster, c: usize, u: f64, v: f64) -> f32 {
 /// Resamples the raster at every lidar BEV cell centre of the reference frame `reference`
 /// (vehicle → world).
 pub fn resample(cfg: &Config, map: &MapRaster, reference: &Pose) -> Tensor<f32> {
+    resample_in(cfg, map, reference, Vec::new())
+}
+
+/// [`resample`] into `buf`'s memory (a buffer of an earlier call, [`super::Spare`]).
+pub fn resample_in(cfg: &Config, map: &MapRaster, reference: &Pose, buf: Vec<f32>) -> Tensor<f32> {
     let d = cfg.dims();
     let (h, w, ch) = (d.height, d.width, map.channels);
-    let mut t = Tensor::<f32>::zeros(&[ch, h, w]);
+    let mut t = Tensor::filled_in(&[ch, h, w], 0f32, buf);
     // vehicle (reference) → raster frame, then metres → pixels.
     let to_raster = map.pose.inverse() * reference;
     let inv_mpp = 1.0 / map.meters_per_pixel;

@@ -127,6 +127,66 @@ impl<T: Clone + Default> Tensor<T> {
     }
 }
 
+impl<T: Clone> Tensor<T> {
+    /// A tensor of `shape` filled with `value`, in `data`'s memory (grown if too small): for
+    /// buffers handed back by an earlier call ([`Spare`]).
+    pub fn filled_in(shape: &[usize], value: T, mut data: Vec<T>) -> Self {
+        data.clear();
+        data.resize(shape.iter().product(), value);
+        Tensor { shape: shape.to_vec(), data }
+    }
+}
+
+/// Large buffers of one set of inputs handed back for the next (the pipeline's runs build
+/// tensors of the same sizes every time: reusing them means a steady stream of runs neither
+/// allocates them again nor lets other threads' blocks take their place in the heap between two
+/// runs, which made a long-running heap grow; docs/SOAK.md).
+#[derive(Debug, Default)]
+pub struct Spare {
+    f32s: Vec<Vec<f32>>,
+    i32s: Vec<Vec<i32>>,
+}
+
+/// Buffers of each type a [`Spare`] keeps at most.
+const SPARE_BUFFERS: usize = 8;
+
+fn take_fitting<T>(kept: &mut Vec<Vec<T>>, len: usize) -> Vec<T> {
+    // The smallest kept buffer that holds `len` (the same size as last time, in a steady stream).
+    let best = kept.iter().enumerate().filter(|(_, v)| v.capacity() >= len).min_by_key(|(_, v)| v.capacity()).map(|(i, _)| i);
+    best.map(|i| kept.swap_remove(i)).unwrap_or_default()
+}
+
+impl Spare {
+    /// An f32 buffer with room for `len` (contents unspecified: use with [`Tensor::filled_in`]).
+    pub fn f32s(&mut self, len: usize) -> Vec<f32> {
+        take_fitting(&mut self.f32s, len)
+    }
+
+    /// An i32 buffer with room for `len` (contents unspecified).
+    pub fn i32s(&mut self, len: usize) -> Vec<i32> {
+        take_fitting(&mut self.i32s, len)
+    }
+
+    /// Keeps `v` for a later call (at most a few buffers; empty ones are dropped).
+    pub fn give_f32s(&mut self, v: Vec<f32>) {
+        if v.capacity() > 0 && self.f32s.len() < SPARE_BUFFERS {
+            self.f32s.push(v);
+        }
+    }
+
+    /// Keeps `v` for a later call.
+    pub fn give_i32s(&mut self, v: Vec<i32>) {
+        if v.capacity() > 0 && self.i32s.len() < SPARE_BUFFERS {
+            self.i32s.push(v);
+        }
+    }
+
+    /// Buffers kept, f32 and i32.
+    pub fn kept(&self) -> (usize, usize) {
+        (self.f32s.len(), self.i32s.len())
+    }
+}
+
 impl<T> Tensor<T> {
     /// Number of elements.
     pub fn len(&self) -> usize {
@@ -135,5 +195,37 @@ impl<T> Tensor<T> {
     /// True when empty.
     pub fn is_empty(&self) -> bool {
         self.data.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A buffer handed back is handed out again (the same memory) for a request it holds, the
+    /// smallest that fits first; its old contents never show through `filled_in`.
+    #[test]
+    fn spare_buffers_come_back_filled_afresh() {
+        let mut spare = Spare::default();
+        let (small, large) = (vec![7.0f32; 100], vec![9.0f32; 1000]);
+        let (p_small, p_large) = (small.as_ptr(), large.as_ptr());
+        spare.give_f32s(large);
+        spare.give_f32s(small);
+        assert_eq!(spare.kept(), (2, 0));
+        let t = Tensor::filled_in(&[2, 40], 0.0f32, spare.f32s(80));
+        assert_eq!((t.data.as_ptr(), t.shape.as_slice(), t.data.len()), (p_small, &[2usize, 40][..], 80));
+        assert!(t.data.iter().all(|&v| v == 0.0));
+        let u = Tensor::filled_in(&[500], -1i32, spare.i32s(500));
+        assert_eq!(u.data, vec![-1; 500]);
+        let big = spare.f32s(1000);
+        assert_eq!((big.as_ptr(), spare.kept()), (p_large, (0, 0)));
+        // Nothing fits: a new (empty) buffer, which `filled_in` sizes.
+        assert_eq!(spare.f32s(5).capacity(), 0);
+        spare.give_f32s(Vec::new());
+        assert_eq!(spare.kept(), (0, 0));
+        for _ in 0..20 {
+            spare.give_i32s(vec![0; 4]);
+        }
+        assert_eq!(spare.kept(), (0, SPARE_BUFFERS));
     }
 }

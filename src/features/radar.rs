@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use crate::config::Config;
 use crate::motion::RadarSweepPoints;
 
-use super::Tensor;
+use super::{Spare, Tensor};
 
 /// Width of the per-slot feature vector: x, y, RCS, v_x, v_y, dx, dy.
 pub const RADAR_FEATURE_DIM: usize = 7;
@@ -58,6 +58,17 @@ pub fn radius_sq(cfg: &Config) -> f32 {
 
 /// Builds the graph for the given sweeps (index 0 = the most recent).
 pub fn build_graph(cfg: &Config, sweeps: &[RadarSweepPoints]) -> RadarGraph {
+    build_graph_in(cfg, sweeps, &mut Spare::default())
+}
+
+thread_local! {
+    /// Each thread's per-cell slot distances of one sweep, kept between sweeps and runs.
+    static DIST: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// [`build_graph`] with its dense tensors in buffers from `spare` (see
+/// [`crate::features::Spare`]).
+pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], spare: &mut Spare) -> RadarGraph {
     let d = cfg.dims();
     let (hr, wr) = (d.radar_height, d.radar_width);
     let k = cfg.radar.neighbors;
@@ -77,9 +88,8 @@ pub fn build_graph(cfg: &Config, sweeps: &[RadarSweepPoints]) -> RadarGraph {
         }
         o += s.len();
     }
-    let mut index = Tensor::<i32>::zeros(&[m, hr, wr, k]);
-    index.data.fill(-1);
-    let mut features = Tensor::<f32>::zeros(&[m, hr, wr, k, RADAR_FEATURE_DIM]);
+    let mut index = Tensor::filled_in(&[m, hr, wr, k], -1i32, spare.i32s(m * cells * k));
+    let mut features = Tensor::filled_in(&[m, hr, wr, k, RADAR_FEATURE_DIM], 0f32, spare.f32s(m * cells * k * RADAR_FEATURE_DIM));
     let r2 = radius_sq(cfg);
     let r = r2.sqrt();
     let res = cfg.radar_resolution_m() as f32;
@@ -91,7 +101,10 @@ pub fn build_graph(cfg: &Config, sweeps: &[RadarSweepPoints]) -> RadarGraph {
         .enumerate()
         .map(|(si, (idx, feat))| {
             let s = &sweeps[si];
-            let mut dist = vec![f32::INFINITY; cells * k];
+            // Taken out of the thread's slot (not borrowed: rayon may run another sweep here).
+            let mut dist = DIST.take();
+            dist.clear();
+            dist.resize(cells * k, f32::INFINITY);
             for i in 0..s.len() {
                 let (px, py) = (s.x[i], s.y[i]);
                 let (c0, c1, r0, r1) = if r.is_finite() {
@@ -131,6 +144,7 @@ pub fn build_graph(cfg: &Config, sweeps: &[RadarSweepPoints]) -> RadarGraph {
                     }
                 }
             }
+            DIST.set(dist);
             // Fill the features and make indices global.
             let off = offsets[si] as i32;
             let mut associated = 0;

@@ -117,6 +117,16 @@ impl Scratch {
     }
 }
 
+/// Resizes `v` to `len` (new elements zero) with a capacity that only grows, to the next power
+/// of two: a buffer kept across frames whose sizes vary settles after a few growths instead of
+/// being freed and allocated again at every new size (which fragments a long-running heap).
+pub fn fit(v: &mut Vec<f32>, len: usize) {
+    if v.capacity() < len {
+        *v = Vec::with_capacity(len.next_power_of_two());
+    }
+    v.resize(len, 0.0);
+}
+
 /// An owned channels-last activation `[h, w, c]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Act {

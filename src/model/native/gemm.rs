@@ -21,6 +21,11 @@ pub(crate) fn gemm_add(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &
     product(m, k, n, a, lda, b, c, ldc, true);
 }
 
+thread_local! {
+    /// Each thread's padded `b` and temporary `c` of the few-column products.
+    static PADDED: std::cell::RefCell<(Vec<f32>, Vec<f32>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+}
+
 #[allow(clippy::too_many_arguments)]
 fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &mut [f32], ldc: usize, add: bool) {
     if m == 0 || n == 0 {
@@ -45,11 +50,14 @@ fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &m
             // `b` padded with zero columns to 8 so that matrixmultiply takes it, into a
             // temporary from which the `n` real columns are copied or added.
             const NP: usize = 8;
-            let mut bp = vec![0.0; k * NP];
+            // In buffers the thread keeps between calls (their sizes vary with the row count).
+            let (mut bp, mut t) = PADDED.take();
+            super::conv::fit(&mut bp, k * NP);
+            bp.fill(0.0);
             for (dst, src) in bp.chunks_exact_mut(NP).zip(b.chunks_exact(n)) {
                 dst[..n].copy_from_slice(src);
             }
-            let mut t = vec![0.0; m * NP];
+            super::conv::fit(&mut t, m * NP);
             product(m, k, NP, a, lda, &bp, &mut t, NP, false);
             for (i, row) in t.chunks_exact(NP).enumerate() {
                 let crow = &mut c[i * ldc..i * ldc + n];
@@ -59,6 +67,7 @@ fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &m
                     crow.copy_from_slice(&row[..n]);
                 }
             }
+            PADDED.set((bp, t));
             return;
         }
         // Otherwise a few rows or a short inner dimension: rows of `c` accumulated from rows of

@@ -10,6 +10,11 @@ use super::conv::{Act, ConvLayer, View};
 use super::gemm::gemm;
 use crate::model::roi::{GridExtent, Roi};
 
+thread_local! {
+    /// Each thread's crop `[S, S, c]` and first convolution's output, kept between crops and runs.
+    static CROP: std::cell::RefCell<(Vec<f32>, Vec<f32>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+}
+
 /// A linear layer `y = x·W + b` (`W` row-major `[in, out]`, burn's layout).
 #[derive(Debug, Clone)]
 pub(crate) struct Dense {
@@ -32,15 +37,22 @@ impl Dense {
 
     /// `x` `[n, d_in]` → `[n, d_out]`, ReLU applied when `relu`.
     pub(crate) fn forward(&self, x: &[f32], n: usize, relu: bool) -> Vec<f32> {
-        let mut y = vec![0.0; n * self.d_out];
-        gemm(n, self.d_in, self.d_out, x, self.d_in, &self.w, &mut y, self.d_out);
+        let mut y = Vec::new();
+        self.forward_into(x, n, relu, &mut y);
+        y
+    }
+
+    /// [`Dense::forward`] into `y` (resized to `[n, d_out]`; its capacity only grows, to powers
+    /// of two, so that a buffer kept across frames of varying `n` is rarely reallocated).
+    pub(crate) fn forward_into(&self, x: &[f32], n: usize, relu: bool, y: &mut Vec<f32>) {
+        super::conv::fit(y, n * self.d_out);
+        gemm(n, self.d_in, self.d_out, x, self.d_in, &self.w, y, self.d_out);
         for row in y.chunks_exact_mut(self.d_out) {
             for (v, b) in row.iter_mut().zip(&self.b) {
                 let x = *v + *b;
                 *v = if relu && x <= 0.0 { 0.0 } else { x };
             }
         }
-        y
     }
 }
 
@@ -87,22 +99,26 @@ impl NativeHeader {
         out
     }
 
-    /// The crops of `rois` from `features` (`[h, w, c]`, covering `extent`), `[N, S, S, c]`.
-    fn crops(&self, features: &Act, extent: GridExtent, rois: &[Roi]) -> Vec<f32> {
+    /// The crop of `r` from `features` (`[h, w, c]`, covering `extent`) into `out` (`[S, S, c]`).
+    fn crop_into(&self, features: &Act, extent: GridExtent, r: Roi, out: &mut [f32]) {
         let (s, c) = (self.roi_samples, features.c);
         let (hi, wi) = (features.h, features.w);
         let size = self.roi_size_m;
         let step = size / s as f64;
-        let mut out = vec![0.0; rois.len() * s * s * c];
         if c == 0 || s == 0 {
-            return out;
+            return;
         }
-        out.par_chunks_mut(s * c).enumerate().for_each(|(row, dst)| {
-            let (n, i) = (row / s, row % s);
-            let r = rois[n];
-            let (cs, sn) = (r.yaw.cos(), r.yaw.sin());
+        let (cs, sn) = (r.yaw.cos(), r.yaw.sin());
+        let mut acc = [0f64; 64];
+        let mut acc_heap = Vec::new();
+        let acc: &mut [f64] = if c <= acc.len() {
+            &mut acc[..c]
+        } else {
+            acc_heap.resize(c, 0.0);
+            &mut acc_heap
+        };
+        for (i, dst) in out.chunks_exact_mut(s * c).enumerate() {
             let v = -size / 2.0 + (i as f64 + 0.5) * step;
-            let mut acc = vec![0f64; c];
             for (j, d) in dst.chunks_exact_mut(c).enumerate() {
                 let u = -size / 2.0 + (j as f64 + 0.5) * step;
                 let x = r.x + cs * u - sn * v;
@@ -128,12 +144,11 @@ impl NativeHeader {
                         }
                     }
                 }
-                for (o, a) in d.iter_mut().zip(&acc) {
+                for (o, a) in d.iter_mut().zip(acc.iter()) {
                     *o = *a as f32;
                 }
             }
-        });
-        out
+        }
     }
 
     /// The header on `rois` of `features` (the dense path's `[h, w, F]` output over `extent`).
@@ -143,16 +158,27 @@ impl NativeHeader {
             return HeaderOutput { waypoints: Vec::new(), mode_logits: Vec::new() };
         }
         let (s, c) = (self.roi_samples, features.c);
-        let crops = self.crops(features, extent, rois);
-        // The convolutions crop by crop (each its own zero padding), the crops in parallel.
+        // Crop by crop, in parallel: the crop, then the convolutions (each crop its own zero
+        // padding), in buffers each thread keeps from one crop and one run to the next.
         let (h1, w1) = self.c1.out_hw(s, s);
         let (h2, w2) = self.c2.out_hw(h1, w1);
         let per = h2 * w2 * self.c2.cout;
         let mut flat = vec![0.0; n * per];
-        flat.par_chunks_mut(per).zip(crops.par_chunks(s * s * c)).for_each(|(dst, crop)| {
-            let x = View { data: crop, h: s, w: s, stride: c, off: 0, c };
-            let a = self.c1.forward(x, true);
-            self.c2.forward_into(a.view(), dst, self.c2.cout, 0, true);
+        flat.par_chunks_mut(per).zip(rois.par_iter()).for_each(|(dst, &r)| {
+            // Taken out of the thread's slot and put back (not borrowed in place): the
+            // convolutions run on rayon, and a thread waiting for them may start another crop.
+            let (mut crop, mut a1) = CROP.take();
+            {
+                let (crop, a1) = (&mut crop, &mut a1);
+                super::conv::fit(crop, s * s * c);
+                super::conv::fit(a1, h1 * w1 * self.c1.cout);
+                self.crop_into(features, extent, r, crop);
+                let x = View { data: crop, h: s, w: s, stride: c, off: 0, c };
+                self.c1.forward_into(x, a1, self.c1.cout, 0, true);
+                let a = View { data: a1, h: h1, w: w1, stride: self.c1.cout, off: 0, c: self.c1.cout };
+                self.c2.forward_into(a, dst, self.c2.cout, 0, true);
+            }
+            CROP.set((crop, a1));
         });
         let hidden = self.fc.forward(&flat, n, true);
         let out = self.out.forward(&hidden, n, false); // [N, m·(4T + 1)]

@@ -20,7 +20,7 @@ use crate::model::radar::RadarFeatures;
 const CELLS_PER_CHUNK: usize = 256;
 
 /// The radar module's weights in the native layout (burn's `[in, out]` linears as they are).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct NativeRadar {
     /// Per sweep, `g^m`'s two layers.
     spatial: Vec<(Dense, Dense)>,
@@ -32,6 +32,23 @@ pub struct NativeRadar {
     pool: Pool,
     /// The per-cell concatenation `[U, M·C]` (U changes from frame to frame).
     cat: Scratch,
+    /// Per sweep, `g^m`'s hidden and output rows, kept from one frame to the next.
+    sweep_bufs: std::sync::Mutex<Vec<(Vec<f32>, Vec<f32>)>>,
+}
+
+impl Clone for NativeRadar {
+    /// The same weights with empty buffers.
+    fn clone(&self) -> NativeRadar {
+        NativeRadar {
+            spatial: self.spatial.clone(),
+            t1: self.t1.clone(),
+            t2: self.t2.clone(),
+            background: self.background.clone(),
+            pool: Pool::default(),
+            cat: Scratch::default(),
+            sweep_bufs: Default::default(),
+        }
+    }
 }
 
 impl NativeRadar {
@@ -46,7 +63,7 @@ impl NativeRadar {
             return None;
         }
         let background = t2.forward(&t1.forward(&vec![0.0; t1.d_in], 1, true), 1, false);
-        Some(NativeRadar { spatial, t1, t2, background, pool: Pool::default(), cat: Scratch::default() })
+        Some(NativeRadar { spatial, t1, t2, background, pool: Pool::default(), cat: Scratch::default(), sweep_bufs: Default::default() })
     }
 
     /// Output channels R.
@@ -82,25 +99,21 @@ impl NativeRadar {
         // Spatial: per sweep, g^m on its slots (the sweeps in parallel), then each slot's output
         // added to its cell's slice of the concatenation [U, M·C], in slot order.
         let d_in = self.spatial[0].0.d_in;
-        let per_sweep: Vec<Option<Vec<f32>>> = (0..ms)
-            .into_par_iter()
-            .map(|m| {
-                let (f, cell) = slots.sweep(m);
-                let s = cell.len();
-                if s == 0 {
-                    return Some(Vec::new());
-                }
-                if f.len() != s * d_in {
-                    return None;
-                }
-                let (l1, l2) = &self.spatial[m];
-                Some(l2.forward(&l1.forward(f, s, true), s, false))
-            })
-            .collect();
-        let per_sweep: Option<Vec<Vec<f32>>> = per_sweep.into_iter().collect();
-        let per_sweep = per_sweep?;
-        let fused: Vec<f32> = self.cat.zeros(u * ms * c, |cat| {
-            for (m, g) in per_sweep.iter().enumerate() {
+        let mut bufs = std::mem::take(&mut *self.sweep_bufs.lock().unwrap_or_else(std::sync::PoisonError::into_inner));
+        bufs.resize_with(ms, Default::default);
+        let ok = bufs.par_iter_mut().enumerate().all(|(m, (hidden, g))| {
+            let (f, cell) = slots.sweep(m);
+            let s = cell.len();
+            if f.len() != s * d_in {
+                return false;
+            }
+            let (l1, l2) = &self.spatial[m];
+            l1.forward_into(f, s, true, hidden);
+            l2.forward_into(hidden, s, false, g);
+            true
+        });
+        let fused = ok.then(|| self.cat.zeros(u * ms * c, |cat| {
+            for (m, (_, g)) in bufs.iter().enumerate() {
                 let (_, cell) = slots.sweep(m);
                 for (row, &a) in g.chunks_exact(c).zip(cell) {
                     let dst = &mut cat[a as usize * ms * c + m * c..][..c];
@@ -115,8 +128,10 @@ impl NativeRadar {
                     let n = chunk.len() / (ms * c);
                     self.t2.forward(&self.t1.forward(chunk, n, true), n, false)
                 })
-                .collect()
-        });
+                .collect::<Vec<f32>>()
+        }));
+        *self.sweep_bufs.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = bufs;
+        let fused = fused?;
         // Scattered as burn does it: background + (fused − background).
         for (row, &flat) in fused.chunks_exact(r).zip(cells) {
             let dst = &mut out.data[flat as usize * r..][..r];
