@@ -51,6 +51,21 @@ fi
 cmake -S tests/c -B "$BUILD/cmake" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release -DLIRANET_SANITIZE=OFF \
   -DLIRANET_SOAK_RECORDING=$RECORDING >/dev/null
 cmake --build "$BUILD/cmake" --target soak >/dev/null
+# The heap churn in steady state (tests/c/alloc_trace.c): on by default, gated at
+# LIRANET_SOAK_ALLOC_GATE MB/s of allocations of 32 kB or more after the first minute (64; the
+# native path made 420 before its buffers were kept, 13–20 after: docs/SOAK.md); "off" reports only,
+# LIRANET_SOAK_ALLOC_TRACE=0 runs without the tracer.
+TRACE=""
+if [ "${LIRANET_SOAK_ALLOC_TRACE:-1}" != 0 ]; then
+  if cmake --build "$BUILD/cmake" --target lr_alloc_trace >"$BUILD/alloc_trace_build.log" 2>&1 && [ -f "$BUILD/cmake/liblr_alloc_trace.so" ]; then
+    TRACE=$BUILD/cmake/liblr_alloc_trace.so
+  elif [ "${LIRANET_SOAK_ALLOC_TRACE:-}" = 1 ]; then
+    echo "soak.sh: the allocation tracer did not build ($BUILD/alloc_trace_build.log)" >&2; exit 2
+  else
+    echo "soak.sh: warning: the allocation tracer did not build, running without it ($BUILD/alloc_trace_build.log)" >&2
+  fi
+fi
+rm -f "$BUILD/soak-${MINUTES}min_alloc."*
 ARGS=(--model "$MODEL" --minutes "$MINUTES" --latency-gate "$GATE" --rss-gate "$RSS_GATE" --csv "$BUILD/soak-${MINUTES}min" --malloc "${LIRANET_SOAK_MALLOC:-realtime}")
 [ -n "${LIRANET_CONFIG:-}" ] && ARGS+=(--config "$LIRANET_CONFIG")
 if [ "$RECORDING" = ON ]; then
@@ -64,8 +79,26 @@ else
 fi
 echo "soak.sh: $MINUTES min, latency gate $GATE, RSS gate $RSS_GATE, recording $RECORDING, log $BUILD/soak-${MINUTES}min.log"
 set +e
-"$BUILD/cmake/soak" "${ARGS[@]}" 2>&1 | tee "$BUILD/soak-${MINUTES}min.log"
+if [ -n "$TRACE" ]; then
+  LIRANET_ALLOC_TRACE_OUT="$BUILD/soak-${MINUTES}min_alloc" LD_PRELOAD="$TRACE" "$BUILD/cmake/soak" "${ARGS[@]}" 2>&1 | tee "$BUILD/soak-${MINUTES}min.log"
+else
+  "$BUILD/cmake/soak" "${ARGS[@]}" 2>&1 | tee "$BUILD/soak-${MINUTES}min.log"
+fi
 rc=${PIPESTATUS[0]}
+if [ -n "$TRACE" ]; then
+  ALLOC_GATE=${LIRANET_SOAK_ALLOC_GATE:-64}
+  GATE_ARGS=()
+  [ "$ALLOC_GATE" != off ] && GATE_ARGS=(--gate-mb-s "$ALLOC_GATE")
+  SYMS=()
+  [ -f "$ROOT/target/release/libliranet.so" ] && SYMS=(--symbols "$ROOT/target/release/libliranet.so" --traced "$(readlink -f "$PREFIX"/lib/libliranet.so)")
+  TRACE_FILE=$(ls "$BUILD/soak-${MINUTES}min_alloc."* 2>/dev/null | head -1)
+  if [ -z "$TRACE_FILE" ]; then
+    echo "alloc_trace: no trace written"; rc=1
+  else
+    python3 "$ROOT/scripts/alloc_report.py" "$TRACE_FILE" "${SYMS[@]}" "${GATE_ARGS[@]}" 2>&1 | tee -a "$BUILD/soak-${MINUTES}min.log"
+    [ "${PIPESTATUS[0]}" = 0 ] || rc=1
+  fi
+fi
 set -e
 [ "$RECORDING" = ON ] && rm -rf "$RECORD_DIR"
 exit "$rc"

@@ -7,21 +7,23 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
+# Each phase's heading carries the clock and the seconds since the start (CI has 90 minutes).
+phase() { echo "== [$(date +%H:%M:%S) +${SECONDS}s] $*"; }
 bash scripts/deps.sh
 
-echo "== cargo test --release --workspace"
+phase "cargo test --release --workspace"
 cargo test --release --workspace
 
 BUILD=$ROOT/build
 PREFIX=$BUILD/prefix
 rm -rf "$BUILD/liranet" "$BUILD/ctest" "$BUILD/examples" "$PREFIX"
 
-echo "== install liranet with CMake to $PREFIX"
+phase "install liranet with CMake to $PREFIX"
 cmake -S cmake -B "$BUILD/liranet" -DCMAKE_INSTALL_PREFIX="$PREFIX" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD/liranet"
 cmake --install "$BUILD/liranet" >/dev/null
 
-echo "== C ABI tests (ASan + UBSan) against the installed package"
+phase "C ABI tests (ASan + UBSan) against the installed package"
 # The overtaking scenes of issue 9 (the ego at 10 m/s passing a car at 8 m/s, the car left or
 # right of it, or the ego alone), replayed through the C ABI with the shipped default model.
 for w in overtake-left overtake-right empty; do
@@ -33,16 +35,16 @@ cmake -S tests/c -B "$BUILD/ctest" -DCMAKE_PREFIX_PATH="$PREFIX" -DLIRANET_SANIT
 cmake --build "$BUILD/ctest" -j2
 ctest --test-dir "$BUILD/ctest" --output-on-failure
 
-echo "== valgrind memcheck over the C ABI tests and the C demo, built without sanitizers (docs/VALGRIND.md)"
+phase "valgrind memcheck over the C ABI tests and the C demo, built without sanitizers (docs/VALGRIND.md)"
 LIRANET_BIN="$ROOT/target/release/liranet" bash scripts/valgrind.sh "$BUILD/valgrind" "$PREFIX"
 
-echo "== soak: two minutes of lidar, five radars and poses through the C ABI from their own threads, a planner at 10 Hz, recording on (docs/SOAK.md)"
+phase "soak: two minutes of lidar, five radars and poses through the C ABI from their own threads, a planner at 10 Hz, recording on (docs/SOAK.md)"
 LIRANET_PREFIX="$PREFIX" LIRANET_SOAK_BUILD="$BUILD/soak" bash scripts/soak.sh 2
 
-echo "== fuzzing smoke run: 60 s over every target, instrumented build on stable Rust (docs/FUZZING.md)"
+phase "fuzzing smoke run: 60 s over every target, instrumented build on stable Rust (docs/FUZZING.md)"
 bash scripts/fuzz.sh
 
-echo "== C and C++ (Eigen) examples against the installed package"
+phase "C and C++ (Eigen) examples against the installed package"
 cmake -S examples_c -B "$BUILD/examples" -DCMAKE_PREFIX_PATH="$PREFIX" >/dev/null
 cmake --build "$BUILD/examples" -j2
 "$BUILD/examples/demo_c" > "$BUILD/examples/demo_c.out"
@@ -50,17 +52,17 @@ tail -n 7 "$BUILD/examples/demo_c.out"
 "$BUILD/examples/demo_c_static" > /dev/null
 "$BUILD/examples/demo_eigen"
 
-echo "== a simulated scene replayed from disk through the C ABI"
+phase "a simulated scene replayed from disk through the C ABI"
 ./target/release/liranet simulate --seed 3 --seconds 4 --out "$BUILD/scene" --stats
 "$BUILD/examples/demo_c" --scene "$BUILD/scene" "" models/liranet-compact.safetensors | tail -n 3
 ./target/release/liranet render --scene "$BUILD/scene" --frame 60 --out "$BUILD/scene/frame60.png"
 
-echo "== the nuScenes reader against the official devkit (a venv with nuscenes-devkit from PyPI; LIRANET_SKIP_DEVKIT=1 skips)"
+phase "the nuScenes reader against the official devkit (a venv with nuscenes-devkit from PyPI; LIRANET_SKIP_DEVKIT=1 skips)"
 if [ "${LIRANET_SKIP_DEVKIT:-0}" != 1 ]; then
   bash scripts/nuscenes_devkit_check.sh "$BUILD/nuscenes-devkit-check" | tail -n 1
 fi
 
-echo "== train and evaluate on a nuScenes-format dataset, end to end (2 exported scenes x 4 s; figures are not the point)"
+phase "train and evaluate on a nuScenes-format dataset, end to end (2 exported scenes x 4 s; figures are not the point)"
 NUSC=$BUILD/nuscenes-e2e
 rm -rf "$NUSC"
 ./target/release/liranet simulate --format nuscenes --seed 5 --seconds 4 --scenes 2 --version v1.0-mini --out "$NUSC/data" >/dev/null
@@ -71,16 +73,16 @@ SAMPLE=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[2]["tok
 ./target/release/liranet render --nuscenes "$NUSC/data" --version v1.0-mini --sample "$SAMPLE" --out "$NUSC/keyframe.png" >/dev/null
 test -s "$NUSC/keyframe.png" && echo "nuScenes-format train, eval and render: ok"
 
-echo "== the evaluation protocol and the ablation plan, end to end on a short held-out scene"
+phase "the evaluation protocol and the ablation plan, end to end on a short held-out scene"
 ./target/release/liranet eval --model models/liranet-compact.safetensors=radar --model models/liranet-compact-radar-off.safetensors=no-radar \
   --seeds 9000 --seconds 4 --plots "$BUILD/eval" --out "$BUILD/eval/report.md" --diagnostics > /dev/null
 test -s "$BUILD/eval/breakdown_acceleration.png" && test -s "$BUILD/eval/breakdown_acceleration_history.png" && grep -q "AP@0.5" "$BUILD/eval/report.md"
 grep -q "95 % CI" "$BUILD/eval/report.md" && grep -q "oracle CV" "$BUILD/eval/report.md" && grep -q "False positives on the empty road" "$BUILD/eval/report.md"
 ./target/release/liranet ablate --dry-run --only default,hist_0 | tail -n 1
 
-echo "== pkg-config consumer"
+phase "pkg-config consumer"
 PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" cc -std=c99 examples_c/demo.c -o "$BUILD/examples/demo_pkgconfig" \
   $(PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" pkg-config --cflags --libs liranet) -lm -Wl,-rpath,"$PREFIX/lib"
 "$BUILD/examples/demo_pkgconfig" > /dev/null
 
-echo "all tests passed"
+echo "all tests passed in ${SECONDS} s"

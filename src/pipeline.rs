@@ -626,13 +626,19 @@ impl Pipeline {
         let lidar_slots: Vec<lidar::SweepSlot<'_>> =
             slots.iter().zip(&transforms).map(|(s, t)| s.as_ref().map(|s| (&s.points, t.unwrap()))).collect();
         let mut occ = Tensor { shape: Vec::new(), data: lock(&self.occupancy_pool).pop().unwrap_or_default() };
+        // The spare buffers are taken out here, not locked through the join: its closures run on
+        // rayon's workers, and one waiting inside them may start another run's join.
+        let d = cfg.dims();
+        let (index_len, features_len) = radar::graph_tensor_sizes(cfg, radar_sweeps.len());
+        let (index_buf, features_buf, map_buf) = {
+            let mut spare = lock(&self.spare);
+            (spare.i32s(index_len), spare.f32s(features_len), spare.f32s(cfg.map.channels * d.height * d.width))
+        };
         let (in_grid, (graph, map_t)) = rayon::join(
             || lidar::voxelize_into(cfg, &lidar_slots, &mut occ),
             || {
-                let mut spare = lock(&self.spare);
-                let g = radar::build_graph_in(cfg, &radar_sweeps, &mut spare);
-                let d = cfg.dims();
-                let buf = spare.f32s(cfg.map.channels * d.height * d.width);
+                let g = radar::build_graph_in(cfg, &radar_sweeps, index_buf, features_buf);
+                let buf = map_buf;
                 let mt = match &map {
                     Some(mp) => map::resample_in(cfg, mp, &reference, buf),
                     None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, buf),

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use crate::config::Config;
 use crate::motion::RadarSweepPoints;
 
-use super::{Spare, Tensor};
+use super::Tensor;
 
 /// Width of the per-slot feature vector: x, y, RCS, v_x, v_y, dx, dy.
 pub const RADAR_FEATURE_DIM: usize = 7;
@@ -58,7 +58,7 @@ pub fn radius_sq(cfg: &Config) -> f32 {
 
 /// Builds the graph for the given sweeps (index 0 = the most recent).
 pub fn build_graph(cfg: &Config, sweeps: &[RadarSweepPoints]) -> RadarGraph {
-    build_graph_in(cfg, sweeps, &mut Spare::default())
+    build_graph_in(cfg, sweeps, Vec::new(), Vec::new())
 }
 
 thread_local! {
@@ -66,9 +66,17 @@ thread_local! {
     static DIST: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// [`build_graph`] with its dense tensors in buffers from `spare` (see
-/// [`crate::features::Spare`]).
-pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], spare: &mut Spare) -> RadarGraph {
+/// The sizes of the graph's dense tensors for `sweeps` sweeps: `index` (i32) and `features`
+/// (f32), elements.
+pub fn graph_tensor_sizes(cfg: &Config, sweeps: usize) -> (usize, usize) {
+    let d = cfg.dims();
+    let slots = sweeps * d.radar_height * d.radar_width * cfg.radar.neighbors;
+    (slots, slots * RADAR_FEATURE_DIM)
+}
+
+/// [`build_graph`] with its dense tensors in the buffers `index_buf` and `features_buf` (from a
+/// [`crate::features::Spare`]: contents unspecified, grown when too small).
+pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<i32>, features_buf: Vec<f32>) -> RadarGraph {
     let d = cfg.dims();
     let (hr, wr) = (d.radar_height, d.radar_width);
     let k = cfg.radar.neighbors;
@@ -88,8 +96,8 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], spare: &mut Spa
         }
         o += s.len();
     }
-    let mut index = Tensor::filled_in(&[m, hr, wr, k], -1i32, spare.i32s(m * cells * k));
-    let mut features = Tensor::filled_in(&[m, hr, wr, k, RADAR_FEATURE_DIM], 0f32, spare.f32s(m * cells * k * RADAR_FEATURE_DIM));
+    let mut index = Tensor::filled_in(&[m, hr, wr, k], -1i32, index_buf);
+    let mut features = Tensor::filled_in(&[m, hr, wr, k, RADAR_FEATURE_DIM], 0f32, features_buf);
     let r2 = radius_sq(cfg);
     let r = r2.sqrt();
     let res = cfg.radar_resolution_m() as f32;

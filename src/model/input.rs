@@ -56,7 +56,18 @@ pub struct RadarSlots {
 impl RadarSlots {
     /// An empty batch of `batch` frames, `sweeps` sweeps, radar grid `height × width`.
     pub fn new(batch: usize, sweeps: usize, height: usize, width: usize) -> Self {
-        RadarSlots { batch, height, width, active_of: vec![-1; batch * height * width], cells: Vec::new(), feats: vec![Vec::new(); sweeps], cell: vec![Vec::new(); sweeps] }
+        let n = batch * height * width;
+        // Active cells: at most one per grid cell, so one block of a fixed size.
+        RadarSlots { batch, height, width, active_of: vec![-1; n], cells: Vec::with_capacity(n), feats: vec![Vec::new(); sweeps], cell: vec![Vec::new(); sweeps] }
+    }
+
+    /// Makes room for `slots` more slots of sweep `sweep` at once, rounded up to a size class
+    /// (one block of one of a few sizes per frame instead of a chain of doublings whose end
+    /// follows the slot count: docs/ARCHITECTURE.md, "Memory in steady state").
+    pub fn reserve(&mut self, sweep: usize, slots: usize) {
+        let (f, c) = (&mut self.feats[sweep], &mut self.cell[sweep]);
+        f.reserve_exact(crate::sensors::size_class(f.len() + slots * RADAR_FEATURE_DIM) - f.len());
+        c.reserve_exact(crate::sensors::size_class(c.len() + slots) - c.len());
     }
 
     /// Adds the slot of frame `b`, sweep `sweep`, cell `cell = row · Wr + col` with its unscaled
@@ -164,6 +175,18 @@ pub fn radar_slots(inputs: &[&BevInputs]) -> Option<RadarSlots> {
     (idx.len() == 4 && idx[0] > 0).then(|| {
         let [ms, hr, wr, k] = [idx[0], idx[1], idx[2], idx[3]];
         let mut slots = RadarSlots::new(b, ms, hr, wr);
+        let per_sweep = (hr * wr * k).max(1);
+        for i in inputs {
+            let mut counts = vec![0usize; ms];
+            for (slot, &j) in i.radar.index.data.iter().enumerate() {
+                if j >= 0 {
+                    counts[(slot / per_sweep).min(ms - 1)] += 1;
+                }
+            }
+            for (m, &n) in counts.iter().enumerate() {
+                slots.reserve(m, n);
+            }
+        }
         for (bi, i) in inputs.iter().enumerate() {
             for (slot, &j) in i.radar.index.data.iter().enumerate() {
                 if j >= 0 {

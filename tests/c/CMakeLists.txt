@@ -130,6 +130,14 @@ target_link_libraries(soak PRIVATE liranet::liranet Threads::Threads m)
 if(LIRANET_SOAK_RECORDING)
   target_compile_definitions(soak PRIVATE SOAK_WITH_RECORDING)
 endif()
+# The soak's allocation tracer (glibc only: an LD_PRELOAD library over glibc's __libc_* entry
+# points), built with the soak.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_library(lr_alloc_trace SHARED EXCLUDE_FROM_ALL alloc_trace.c)
+  set_target_properties(lr_alloc_trace PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS ON)
+  target_compile_options(lr_alloc_trace PRIVATE -Wall -Wextra -Werror -O2)
+  target_link_libraries(lr_alloc_trace PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+endif()
 
 # One ctest per bad-input case, read from the case table in test_errors.c.
 file(STRINGS test_errors.c _cases REGEX "^    \\{\"[a-z0-9_]+\", test_")

@@ -108,12 +108,21 @@ impl Clone for Scratch {
 }
 
 impl Scratch {
-    /// `f` on `len` zeros (the buffer's first `len` floats, cleared).
+    /// `f` on `len` zeros (the buffer's first `len` floats, cleared). The buffer is taken out
+    /// for the call and put back after it, not locked through it: `f` may run rayon jobs, and a
+    /// rayon worker waiting for them may start another forward that needs this buffer (it then
+    /// gets a fresh one instead of deadlocking on the lock it holds).
     pub fn zeros<R>(&self, len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
-        let mut v = self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let lock = || self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut v = std::mem::take(&mut *lock());
         v.clear();
         v.resize(len, 0.0);
-        f(&mut v[..])
+        let r = f(&mut v[..]);
+        let mut kept = lock();
+        if kept.capacity() < v.capacity() {
+            *kept = v;
+        }
+        r
     }
 }
 

@@ -16,6 +16,11 @@ use super::header::Dense;
 use crate::model::input::RadarSlots;
 use crate::model::radar::RadarFeatures;
 
+thread_local! {
+    /// Each thread's hidden rows of the temporal MLP for one chunk of cells.
+    static HIDDEN: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Active cells per parallel chunk of the temporal MLP.
 const CELLS_PER_CHUNK: usize = 256;
 
@@ -126,7 +131,12 @@ impl NativeRadar {
             cat.par_chunks(CELLS_PER_CHUNK * ms * c)
                 .flat_map_iter(|chunk| {
                     let n = chunk.len() / (ms * c);
-                    self.t2.forward(&self.t1.forward(chunk, n, true), n, false)
+                    // The hidden rows in the thread's buffer (taken out: rayon may re-enter).
+                    let mut hidden = HIDDEN.take();
+                    self.t1.forward_into(chunk, n, true, &mut hidden);
+                    let y = self.t2.forward(&hidden, n, false);
+                    HIDDEN.set(hidden);
+                    y
                 })
                 .collect::<Vec<f32>>()
         }));
