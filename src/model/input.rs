@@ -56,9 +56,7 @@ pub struct RadarSlots {
 impl RadarSlots {
     /// An empty batch of `batch` frames, `sweeps` sweeps, radar grid `height × width`.
     pub fn new(batch: usize, sweeps: usize, height: usize, width: usize) -> Self {
-        let n = batch * height * width;
-        // Active cells: at most one per grid cell, so one block of a fixed size.
-        RadarSlots { batch, height, width, active_of: vec![-1; n], cells: Vec::with_capacity(n), feats: vec![Vec::new(); sweeps], cell: vec![Vec::new(); sweeps] }
+        RadarSlots { batch, height, width, active_of: vec![-1; batch * height * width], cells: Vec::new(), feats: vec![Vec::new(); sweeps], cell: vec![Vec::new(); sweeps] }
     }
 
     /// Makes room for `slots` more slots of sweep `sweep` at once, rounded up to a size class
@@ -68,6 +66,9 @@ impl RadarSlots {
         let (f, c) = (&mut self.feats[sweep], &mut self.cell[sweep]);
         f.reserve_exact(crate::sensors::size_class(f.len() + slots * RADAR_FEATURE_DIM) - f.len());
         c.reserve_exact(crate::sensors::size_class(c.len() + slots) - c.len());
+        // Active cells: at most one per slot.
+        let a = &mut self.cells;
+        a.reserve_exact(crate::sensors::size_class(a.len() + slots) - a.len());
     }
 
     /// Adds the slot of frame `b`, sweep `sweep`, cell `cell = row · Wr + col` with its unscaled
