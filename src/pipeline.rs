@@ -105,11 +105,9 @@ pub struct Pipeline {
     lidar: Mutex<LidarBuffer>,
     radar: Mutex<RadarBuffer>,
     map: RwLock<Option<Arc<MapRaster>>>,
-    /// Occupancy buffers handed back by [`Pipeline::recycle`]: reusing a warm buffer avoids the
-    /// page faults of a fresh allocation (8× faster voxelisation on the paper grid).
-    occupancy_pool: Mutex<Vec<Vec<f32>>>,
-    /// The other feature tensors' buffers handed back by [`Pipeline::recycle`] (radar graph,
-    /// map raster), reused by the next call.
+    /// The feature tensors' buffers handed back by [`Pipeline::recycle`] (occupancy, radar
+    /// graph, map raster), reused by the next call: a warm buffer avoids the page faults of a
+    /// fresh allocation (8× faster voxelisation on the paper grid) and the heap's churn.
     spare: Mutex<crate::features::Spare>,
     model: RwLock<Option<Arc<Model>>>,
     decode: RwLock<DecodeConfig>,
@@ -141,9 +139,6 @@ fn sha256_hex(bytes: &[u8]) -> String {
     sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// Most recycled occupancy buffers kept.
-const POOL_SIZE: usize = 2;
-
 /// Timestamps are accepted within ±2⁶⁰ µs (±36 000 years), so that no time arithmetic can
 /// overflow.
 pub const MAX_ABS_TIMESTAMP_US: i64 = 1 << 60;
@@ -172,7 +167,6 @@ impl Pipeline {
             lidar: Mutex::new(LidarBuffer::new(window, (lidar_slots * 8).max(16))),
             radar: Mutex::new(RadarBuffer::new(window, 4096)),
             map: RwLock::new(None),
-            occupancy_pool: Mutex::new(Vec::new()),
             spare: Mutex::new(crate::features::Spare::default()),
             model: RwLock::new(None),
             decode: RwLock::new(DecodeConfig { score_threshold: cfg.detection.score_threshold, ..DecodeConfig::default() }),
@@ -513,13 +507,8 @@ impl Pipeline {
 
     /// Hands a used set of inputs back so that its large buffers are reused by the next call.
     pub fn recycle(&self, inputs: BevInputs) {
-        {
-            let mut pool = lock(&self.occupancy_pool);
-            if pool.len() < POOL_SIZE {
-                pool.push(inputs.lidar.data);
-            }
-        }
         let mut spare = lock(&self.spare);
+        spare.give_f32s(inputs.lidar.data);
         spare.give_i32s(inputs.radar.index.data);
         spare.give_f32s(inputs.radar.features.data);
         spare.give_f32s(inputs.map.data);
@@ -625,23 +614,23 @@ impl Pipeline {
         // --- features -----------------------------------------------------------------------
         let lidar_slots: Vec<lidar::SweepSlot<'_>> =
             slots.iter().zip(&transforms).map(|(s, t)| s.as_ref().map(|s| (&s.points, t.unwrap()))).collect();
-        let mut occ = Tensor { shape: Vec::new(), data: lock(&self.occupancy_pool).pop().unwrap_or_default() };
         // The spare buffers are taken out here, not locked through the join: its closures run on
         // rayon's workers, and one waiting inside them may start another run's join.
         let d = cfg.dims();
         let (index_len, features_len) = radar::graph_tensor_sizes(cfg, radar_sweeps.len());
-        let (index_buf, features_buf, map_buf) = {
+        let (occ_buf, index_buf, features_buf, map_buf) = {
             let mut spare = lock(&self.spare);
-            (spare.i32s(index_len), spare.f32s(features_len), spare.f32s(cfg.map.channels * d.height * d.width))
+            let occ_len = lidar_slots.len() * d.z_bins * d.height * d.width;
+            (spare.f32s(occ_len), spare.i32s(index_len), spare.f32s(features_len), spare.f32s(cfg.map.channels * d.height * d.width))
         };
+        let mut occ = Tensor { shape: Vec::new(), data: occ_buf };
         let (in_grid, (graph, map_t)) = rayon::join(
             || lidar::voxelize_into(cfg, &lidar_slots, &mut occ),
             || {
                 let g = radar::build_graph_in(cfg, &radar_sweeps, index_buf, features_buf);
-                let buf = map_buf;
                 let mt = match &map {
-                    Some(mp) => map::resample_in(cfg, mp, &reference, buf),
-                    None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, buf),
+                    Some(mp) => map::resample_in(cfg, mp, &reference, map_buf),
+                    None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, map_buf),
                 };
                 (g, mt)
             },

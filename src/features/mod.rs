@@ -151,8 +151,11 @@ pub struct Spare {
 const SPARE_BUFFERS: usize = 8;
 
 fn take_fitting<T>(kept: &mut Vec<Vec<T>>, len: usize) -> Vec<T> {
-    // The smallest kept buffer that holds `len` (the same size as last time, in a steady stream).
-    let best = kept.iter().enumerate().filter(|(_, v)| v.capacity() >= len).min_by_key(|(_, v)| v.capacity()).map(|(i, _)| i);
+    // One of exactly `len` elements (the same tensor as last time, in a steady stream), else the
+    // smallest that holds `len`.
+    let best = kept.iter().position(|v| v.len() == len).or_else(|| {
+        kept.iter().enumerate().filter(|(_, v)| v.capacity() >= len).min_by_key(|(_, v)| v.capacity()).map(|(i, _)| i)
+    });
     best.map(|i| kept.swap_remove(i)).unwrap_or_default()
 }
 

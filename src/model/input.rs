@@ -177,21 +177,15 @@ pub fn radar_slots(inputs: &[&BevInputs]) -> Option<RadarSlots> {
         let [ms, hr, wr, k] = [idx[0], idx[1], idx[2], idx[3]];
         let mut slots = RadarSlots::new(b, ms, hr, wr);
         let per_sweep = (hr * wr * k).max(1);
-        for i in inputs {
-            let mut counts = vec![0usize; ms];
-            for (slot, &j) in i.radar.index.data.iter().enumerate() {
-                if j >= 0 {
-                    counts[(slot / per_sweep).min(ms - 1)] += 1;
-                }
-            }
-            for (m, &n) in counts.iter().enumerate() {
-                slots.reserve(m, n);
-            }
-        }
         for (bi, i) in inputs.iter().enumerate() {
-            for (slot, &j) in i.radar.index.data.iter().enumerate() {
-                if j >= 0 {
-                    slots.push_flat(bi, slot, k, &i.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
+            // Sweep by sweep: its slots counted (room made once), then pushed.
+            for (m, sweep) in i.radar.index.data.chunks(per_sweep).enumerate() {
+                slots.reserve(m, sweep.iter().filter(|&&j| j >= 0).count());
+                for (q, &j) in sweep.iter().enumerate() {
+                    if j >= 0 {
+                        let slot = m * per_sweep + q;
+                        slots.push_flat(bi, slot, k, &i.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
+                    }
                 }
             }
         }

@@ -94,34 +94,58 @@ impl Pool {
     }
 }
 
-/// One buffer that only grows, for a size that changes from frame to frame (the radar module's
-/// per-cell sums follow the number of associated cells): after the largest frame so far, no
-/// frame allocates.
+/// Buffers a module keeps from one forward to the next, taken out for the call and put back after
+/// it, never locked through it: the call may run rayon jobs, and a rayon worker waiting for them
+/// may start another forward that needs the same buffers (it then gets fresh ones instead of
+/// deadlocking on the lock it holds). A clone starts empty.
 #[derive(Debug, Default)]
-pub struct Scratch(std::sync::Mutex<Vec<f32>>);
+pub struct Kept<T>(std::sync::Mutex<T>);
 
-impl Clone for Scratch {
-    /// A new, empty buffer.
-    fn clone(&self) -> Scratch {
-        Scratch::default()
+impl<T: Default> Clone for Kept<T> {
+    fn clone(&self) -> Kept<T> {
+        Kept::default()
     }
 }
 
+impl<T: Default> Kept<T> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, T> {
+        self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// The kept value (the default when another call has it).
+    pub fn take(&self) -> T {
+        std::mem::take(&mut *self.lock())
+    }
+
+    /// Keeps `v` for the next call.
+    pub fn put(&self, v: T) {
+        *self.lock() = v;
+    }
+}
+
+/// `f` on this thread's kept value of `key`, taken out for the call and put back after it (not
+/// borrowed through it, for the same reason as [`Kept`]: `f` may run rayon jobs).
+pub fn with_thread_kept<T: Default, R>(key: &'static std::thread::LocalKey<std::cell::RefCell<T>>, f: impl FnOnce(&mut T) -> R) -> R {
+    let mut v = key.take();
+    let r = f(&mut v);
+    key.set(v);
+    r
+}
+
+/// One buffer that only grows, for a size that changes from frame to frame (the radar module's
+/// per-cell sums follow the number of associated cells): after the largest frame so far, no
+/// frame allocates.
+#[derive(Debug, Default, Clone)]
+pub struct Scratch(Kept<Vec<f32>>);
+
 impl Scratch {
-    /// `f` on `len` zeros (the buffer's first `len` floats, cleared). The buffer is taken out
-    /// for the call and put back after it, not locked through it: `f` may run rayon jobs, and a
-    /// rayon worker waiting for them may start another forward that needs this buffer (it then
-    /// gets a fresh one instead of deadlocking on the lock it holds).
+    /// `f` on `len` zeros (the buffer's first `len` floats, cleared).
     pub fn zeros<R>(&self, len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
-        let lock = || self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        let mut v = std::mem::take(&mut *lock());
+        let mut v = self.0.take();
         v.clear();
         v.resize(len, 0.0);
         let r = f(&mut v[..]);
-        let mut kept = lock();
-        if kept.capacity() < v.capacity() {
-            *kept = v;
-        }
+        self.0.put(v);
         r
     }
 }

@@ -51,24 +51,23 @@ fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &m
             // temporary from which the `n` real columns are copied or added.
             const NP: usize = 8;
             // In buffers the thread keeps between calls (their sizes vary with the row count).
-            let (mut bp, mut t) = PADDED.take();
-            super::conv::fit(&mut bp, k * NP);
-            bp.fill(0.0);
-            for (dst, src) in bp.chunks_exact_mut(NP).zip(b.chunks_exact(n)) {
-                dst[..n].copy_from_slice(src);
-            }
-            super::conv::fit(&mut t, m * NP);
-            product(m, k, NP, a, lda, &bp, &mut t, NP, false);
-            for (i, row) in t.chunks_exact(NP).enumerate() {
-                let crow = &mut c[i * ldc..i * ldc + n];
-                if add {
-                    crow.iter_mut().zip(row).for_each(|(d, v)| *d += *v);
-                } else {
-                    crow.copy_from_slice(&row[..n]);
+            return super::conv::with_thread_kept(&PADDED, |(bp, t)| {
+                super::conv::fit(bp, k * NP);
+                bp.fill(0.0);
+                for (dst, src) in bp.chunks_exact_mut(NP).zip(b.chunks_exact(n)) {
+                    dst[..n].copy_from_slice(src);
                 }
-            }
-            PADDED.set((bp, t));
-            return;
+                super::conv::fit(t, m * NP);
+                product(m, k, NP, a, lda, bp, t, NP, false);
+                for (i, row) in t.chunks_exact(NP).enumerate() {
+                    let crow = &mut c[i * ldc..i * ldc + n];
+                    if add {
+                        crow.iter_mut().zip(row).for_each(|(d, v)| *d += *v);
+                    } else {
+                        crow.copy_from_slice(&row[..n]);
+                    }
+                }
+            });
         }
         // Otherwise a few rows or a short inner dimension: rows of `c` accumulated from rows of
         // `b`.

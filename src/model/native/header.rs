@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 
-use super::conv::{Act, ConvLayer, View};
+use super::conv::{with_thread_kept, Act, ConvLayer, View};
 use super::gemm::gemm;
 use crate::model::roi::{GridExtent, Roi};
 
@@ -109,14 +109,7 @@ impl NativeHeader {
             return;
         }
         let (cs, sn) = (r.yaw.cos(), r.yaw.sin());
-        let mut acc = [0f64; 64];
-        let mut acc_heap = Vec::new();
-        let acc: &mut [f64] = if c <= acc.len() {
-            &mut acc[..c]
-        } else {
-            acc_heap.resize(c, 0.0);
-            &mut acc_heap
-        };
+        let mut acc = vec![0f64; c];
         for (i, dst) in out.chunks_exact_mut(s * c).enumerate() {
             let v = -size / 2.0 + (i as f64 + 0.5) * step;
             for (j, d) in dst.chunks_exact_mut(c).enumerate() {
@@ -144,7 +137,7 @@ impl NativeHeader {
                         }
                     }
                 }
-                for (o, a) in d.iter_mut().zip(acc.iter()) {
+                for (o, a) in d.iter_mut().zip(&acc) {
                     *o = *a as f32;
                 }
             }
@@ -165,11 +158,7 @@ impl NativeHeader {
         let per = h2 * w2 * self.c2.cout;
         let mut flat = vec![0.0; n * per];
         flat.par_chunks_mut(per).zip(rois.par_iter()).for_each(|(dst, &r)| {
-            // Taken out of the thread's slot and put back (not borrowed in place): the
-            // convolutions run on rayon, and a thread waiting for them may start another crop.
-            let (mut crop, mut a1) = CROP.take();
-            {
-                let (crop, a1) = (&mut crop, &mut a1);
+            with_thread_kept(&CROP, |(crop, a1)| {
                 super::conv::fit(crop, s * s * c);
                 super::conv::fit(a1, h1 * w1 * self.c1.cout);
                 self.crop_into(features, extent, r, crop);
@@ -177,8 +166,7 @@ impl NativeHeader {
                 self.c1.forward_into(x, a1, self.c1.cout, 0, true);
                 let a = View { data: a1, h: h1, w: w1, stride: self.c1.cout, off: 0, c: self.c1.cout };
                 self.c2.forward_into(a, dst, self.c2.cout, 0, true);
-            }
-            CROP.set((crop, a1));
+            });
         });
         let hidden = self.fc.forward(&flat, n, true);
         let out = self.out.forward(&hidden, n, false); // [N, m·(4T + 1)]

@@ -11,7 +11,7 @@
 
 use rayon::prelude::*;
 
-use super::conv::{Act, Pool, Scratch};
+use super::conv::{with_thread_kept, Act, Kept, Pool, Scratch};
 use super::header::Dense;
 use crate::model::input::RadarSlots;
 use crate::model::radar::RadarFeatures;
@@ -25,7 +25,7 @@ thread_local! {
 const CELLS_PER_CHUNK: usize = 256;
 
 /// The radar module's weights in the native layout (burn's `[in, out]` linears as they are).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct NativeRadar {
     /// Per sweep, `g^m`'s two layers.
     spatial: Vec<(Dense, Dense)>,
@@ -38,22 +38,7 @@ pub struct NativeRadar {
     /// The per-cell concatenation `[U, M·C]` (U changes from frame to frame).
     cat: Scratch,
     /// Per sweep, `g^m`'s hidden and output rows, kept from one frame to the next.
-    sweep_bufs: std::sync::Mutex<Vec<(Vec<f32>, Vec<f32>)>>,
-}
-
-impl Clone for NativeRadar {
-    /// The same weights with empty buffers.
-    fn clone(&self) -> NativeRadar {
-        NativeRadar {
-            spatial: self.spatial.clone(),
-            t1: self.t1.clone(),
-            t2: self.t2.clone(),
-            background: self.background.clone(),
-            pool: Pool::default(),
-            cat: Scratch::default(),
-            sweep_bufs: Default::default(),
-        }
-    }
+    sweep_bufs: Kept<Vec<(Vec<f32>, Vec<f32>)>>,
 }
 
 impl NativeRadar {
@@ -104,7 +89,7 @@ impl NativeRadar {
         // Spatial: per sweep, g^m on its slots (the sweeps in parallel), then each slot's output
         // added to its cell's slice of the concatenation [U, M·C], in slot order.
         let d_in = self.spatial[0].0.d_in;
-        let mut bufs = std::mem::take(&mut *self.sweep_bufs.lock().unwrap_or_else(std::sync::PoisonError::into_inner));
+        let mut bufs = self.sweep_bufs.take();
         bufs.resize_with(ms, Default::default);
         let ok = bufs.par_iter_mut().enumerate().all(|(m, (hidden, g))| {
             let (f, cell) = slots.sweep(m);
@@ -131,16 +116,14 @@ impl NativeRadar {
             cat.par_chunks(CELLS_PER_CHUNK * ms * c)
                 .flat_map_iter(|chunk| {
                     let n = chunk.len() / (ms * c);
-                    // The hidden rows in the thread's buffer (taken out: rayon may re-enter).
-                    let mut hidden = HIDDEN.take();
-                    self.t1.forward_into(chunk, n, true, &mut hidden);
-                    let y = self.t2.forward(&hidden, n, false);
-                    HIDDEN.set(hidden);
-                    y
+                    with_thread_kept(&HIDDEN, |hidden| {
+                        self.t1.forward_into(chunk, n, true, hidden);
+                        self.t2.forward(hidden, n, false)
+                    })
                 })
                 .collect::<Vec<f32>>()
         }));
-        *self.sweep_bufs.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = bufs;
+        self.sweep_bufs.put(bufs);
         let fused = fused?;
         // Scattered as burn does it: background + (fused − background).
         for (row, &flat) in fused.chunks_exact(r).zip(cells) {
