@@ -30,8 +30,9 @@
  * stream time (--rotate-every; stop, start the next file, delete the previous one) so an hour
  * does not fill the disk, plus one warm-up rotation at 30 s (before the first RSS point).
  *
- * Report: RSS after the first minute (at the same point of the rotation cycle as the end; half
- * the run when it is shorter than 2 minutes) and at the end, errors (any status other than OK,
+ * Report: RSS after the first minute — at 60 s, and at the first point >= 60 s of the recording's
+ * rotation cycle that the end has (half the run when it is shorter than 2 minutes); the larger
+ * growth of the two is gated — and at the end, errors (any status other than OK,
  * from any call; LIRANET_STATUS_NO_DATA counts only after the first successful run), p50/p99 of the liranet_run wall time in the first and last
  * window (10 minutes, or 20 % of a run shorter than 50 minutes). Exit status 1 when RSS grew by
  * the --rss-gate percentage or more (default 1; "off" reports it without gating it), when
@@ -524,6 +525,15 @@ static atomic_llong n_ticks_skipped, n_objects, n_modes, n_waypoints;
 static atomic_llong degraded_count[5];
 static double checksum;
 
+/* Writes one byte (a zero, which the memory already holds) in every page of [p, p + n). */
+static void touch_pages(void *p, size_t n) {
+  volatile unsigned char *b = (volatile unsigned char *)p;
+  long page = sysconf(_SC_PAGESIZE);
+  size_t step = page > 0 ? (size_t)page : 4096;
+  for (size_t i = 0; i < n; i += step) b[i] = 0;
+  if (n > 0) b[n - 1] = 0;
+}
+
 static double ms_between(const struct timespec *a, const struct timespec *b) {
   return (double)(b->tv_sec - a->tv_sec) * 1e3 + (double)(b->tv_nsec - a->tv_nsec) * 1e-6;
 }
@@ -779,11 +789,15 @@ int main(int argc, char **argv) {
     fprintf(stderr, "soak: out of memory for the sample arrays\n");
     return 2;
   }
-  /* Touch the sample arrays now, so their pages do not show up as growth later. */
-  memset(runs, 0, max_runs * sizeof *runs);
-  memset(rss, 0, max_rss * sizeof *rss);
-  memset(heap_used, 0, max_rss * sizeof *heap_used);
-  memset(heap_held, 0, max_rss * sizeof *heap_held);
+  /* Touch the sample arrays' pages now, so that they do not show up as growth later: calloc
+   * hands out fresh heap pages unwritten, and the planner then fills ~24 bytes a run (14 kB a
+   * minute, the whole "first-touch creep" of runs 3 and 8: docs/SOAK.md). A memset to zero here
+   * does not do it — the compiler knows calloc's memory is zero and drops it (it did, at -O3) —
+   * so every page is written through a volatile pointer. */
+  touch_pages(runs, max_runs * sizeof *runs);
+  touch_pages(rss, max_rss * sizeof *rss);
+  touch_pages(heap_used, max_rss * sizeof *heap_used);
+  touch_pages(heap_held, max_rss * sizeof *heap_held);
 
   if (csv) {
     snprintf(malloc_steps_path, sizeof malloc_steps_path, "%s_malloc_steps.xml", csv);
@@ -906,6 +920,10 @@ int main(int argc, char **argv) {
   int64_t base_at = end_us >= 120000000LL ? end_us - (end_us - 60000000LL) / cycle * cycle : end_us / 2 - (end_us / 2) % RSS_PERIOD_US;
   if (base_at < RSS_PERIOD_US) base_at = RSS_PERIOD_US;
   double rss_base = rss_median(base_at - RSS_PERIOD_US, base_at), rss_end = rss_median(end_us - RSS_PERIOD_US, end_us);
+  /* The issue's own reading, "after the first minute", is gated too when the run is long enough
+   * for the two to differ: the 10 s ending at 60 s, whatever the rotation phase. */
+  int64_t minute_at = end_us >= 120000000LL ? 60000000LL : base_at;
+  double rss_minute = rss_median(minute_at - RSS_PERIOD_US, minute_at);
   double used_base = sample_median(heap_used, base_at - RSS_PERIOD_US, base_at), used_end = sample_median(heap_used, end_us - RSS_PERIOD_US, end_us);
   double held_base = sample_median(heap_held, base_at - RSS_PERIOD_US, base_at), held_end = sample_median(heap_held, end_us - RSS_PERIOD_US, end_us);
   atomic_store(&stop, 1);
@@ -926,7 +944,9 @@ int main(int argc, char **argv) {
   /* Report. */
   int64_t win = end_us / 5 < 600000000 ? end_us / 5 : 600000000;
   window_stats first = window(0, win), last = window(end_us - win, end_us + 1);
-  double growth = rss_base > 0 ? (rss_end - rss_base) / rss_base * 100.0 : NAN;
+  double growth_aligned = rss_base > 0 ? (rss_end - rss_base) / rss_base * 100.0 : NAN;
+  double growth_minute = rss_minute > 0 ? (rss_end - rss_minute) / rss_minute * 100.0 : NAN;
+  double growth = growth_minute > growth_aligned || isnan(growth_minute) ? growth_minute : growth_aligned; /* the larger, NaN if either is */
   double rss_max = 0.0;
   for (size_t i = 0; i < n_rss; ++i) rss_max = fmax(rss_max, rss[i]);
   double d50 = (last.p50 - first.p50) / first.p50 * 100.0, d99 = (last.p99 - first.p99) / first.p99 * 100.0;
@@ -948,7 +968,10 @@ int main(int argc, char **argv) {
   printf("errors: %lld (NO_DATA before the first successful run, not counted: %lld)\n", (long long)errors,
          (long long)no_data_before_first);
   printf("RSS (median of the 1 s samples of 10 s): %.1f MB at %.0f s, %.1f MB at the end (%+.2f %%); largest sample %.1f MB\n", rss_base,
-         (double)base_at / 1e6, rss_end, growth, rss_max);
+         (double)base_at / 1e6, rss_end, growth_aligned, rss_max);
+  if (minute_at != base_at)
+    printf("RSS from the first minute: %.1f MB at %.0f s, %.1f MB at the end (%+.2f %%)\n", rss_minute, (double)minute_at / 1e6, rss_end,
+           growth_minute);
   if (used_base >= 0)
     printf("malloc (mallinfo2, same samples): in use %.1f -> %.1f MB (%+.2f MB), held from the system %.1f -> %.1f MB (%+.2f MB)\n", used_base, used_end,
            used_end - used_base, held_base, held_end, held_end - held_base);
@@ -989,7 +1012,7 @@ int main(int argc, char **argv) {
   int fail = 0;
   if (rss_gate_pct >= 0.0) {
     if (!(growth < rss_gate_pct)) {
-      printf("FAIL: RSS grew by %.2f %% (limit %.1f %%)\n", growth, rss_gate_pct);
+      printf("FAIL: RSS grew by %.2f %% (limit %.1f %%; the larger of the two growths above)\n", growth, rss_gate_pct);
       fail = 1;
     }
   } else {
