@@ -53,6 +53,12 @@ struct Args {
     /// Write every sample here (JSON).
     #[arg(long)]
     json: Option<PathBuf>,
+    /// The dense forward's engine: `burn` (`LiRaNet::forward_profiled`, burn-flex) or `native`
+    /// (`NativeDense::forward_bev_marked`, the runtime's CPU default: the radar slots' gathering
+    /// and module, the layout conversion, every layer, then the detection map back to
+    /// channels-first as `Pipeline::run` reads it).
+    #[arg(long, default_value = "burn", value_parser = ["burn", "native"])]
+    engine: String,
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -123,6 +129,18 @@ fn flex_path(cin: usize, cout: usize, k: usize, stride: usize) -> &'static str {
     }
 }
 
+/// The native path's kernel for a shape (`ConvLayer::forward_into`'s dispatch, at ≥ 4 output
+/// columns): 3×3 stride 1 or 2 → a padded slab and three accumulating gemms; 1×1 → one gemm on
+/// the input as it is; else im2col + gemm.
+fn native_path(_cin: usize, _cout: usize, k: usize, stride: usize) -> &'static str {
+    match (k, stride) {
+        (3, 1) => "3x3 s1 slab+gemm",
+        (3, 2) => "3x3 s2 slab+gemm",
+        (1, 1) => "1x1 gemm",
+        _ => "im2col+gemm",
+    }
+}
+
 fn main() {
     let args = Args::parse();
     assert!(args.iters >= 1, "--iters must be at least 1");
@@ -151,22 +169,43 @@ fn main() {
     let inputs = pipeline.inputs(t_ref).expect("inputs");
     let batch = liranet::model::input::batch(&[&inputs], &device);
 
+    let native = (args.engine == "native").then(|| liranet::model::native::NativeDense::new(&net).expect("every layer has a native kernel"));
     // The profiled forward computes what `forward` computes, bit for bit, on these inputs.
     let bits = |t: Tensor<4>| t.into_data().convert::<f32>().try_to_vec::<f32>().expect("f32 read-back").iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
-    let (det, feats) = net.forward(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone());
-    let (det_p, feats_p) = net.forward_profiled(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone(), &mut |_, _| {});
-    let identical = bits(det) == bits(det_p) && bits(feats) == bits(feats_p);
-    assert!(identical, "forward_profiled differs from forward");
+    let identical = match &native {
+        Some(n) => {
+            let act_bits = |a: &liranet::model::native::Act| a.data.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
+            let (plain, marked) = (n.forward_bev(&inputs), n.forward_bev_marked(&inputs, &mut |_, _| {}));
+            act_bits(&plain.det) == act_bits(&marked.det) && act_bits(&plain.features) == act_bits(&marked.features)
+        }
+        None => {
+            let (det, feats) = net.forward(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone());
+            let (det_p, feats_p) = net.forward_profiled(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone(), &mut |_, _| {});
+            bits(det) == bits(det_p) && bits(feats) == bits(feats_p)
+        }
+    };
+    assert!(identical, "the profiled forward differs from the plain one");
 
     // One run: (layer, op, ms) in order, plus the total.
     let run = || {
         let mut marks: Vec<(&'static str, &'static str, Instant)> = Vec::with_capacity(96);
         let t0 = Instant::now();
-        let (det, feats) = net.forward_profiled(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone(), &mut |l, o| marks.push((l, o, Instant::now())));
-        let v = det.clone().into_data();
-        marks.push(("det_out", "readback", Instant::now()));
+        match &native {
+            Some(n) => {
+                let out = n.forward_bev_marked(&inputs, &mut |l, o| marks.push((l, o, Instant::now())));
+                let det = out.det.to_chw();
+                marks.push(("det_out", "readback", Instant::now()));
+                std::hint::black_box(det);
+                n.recycle(out);
+            }
+            None => {
+                let (det, feats) = net.forward_profiled(batch.lidar.clone(), batch.radar.as_ref(), batch.map.clone(), &mut |l, o| marks.push((l, o, Instant::now())));
+                let v = det.clone().into_data();
+                marks.push(("det_out", "readback", Instant::now()));
+                std::hint::black_box((det, feats, v));
+            }
+        }
         let total = t0.elapsed().as_secs_f64() * 1e3;
-        std::hint::black_box((det, feats, v));
         let mut prev = t0;
         let ops: Vec<(&'static str, &'static str, f64)> = marks
             .into_iter()
@@ -199,16 +238,18 @@ fn main() {
     let radar = batch.radar.is_some() && net_cfg.radar_sweeps > 0;
     let dims = cfg.dims();
     let shapes = conv_shapes(&net_cfg, [dims.height, dims.width], radar);
+    let flex_path: fn(usize, usize, usize, usize) -> &'static str = if native.is_some() { native_path } else { flex_path };
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
-        "liranet dense forward, per op ({} rayon threads, {} iterations after {} warm-up; load average {}): median of the whole forward {total_med:.2} ms, sum of the per-op medians {sum_med:.2} ms; forward_profiled bit-identical to forward: {identical}",
+        "liranet dense forward, per op ({} rayon threads, {} iterations after {} warm-up; load average {}): median of the whole forward {total_med:.2} ms, sum of the per-op medians {sum_med:.2} ms; {} engine, profiled forward bit-identical to the plain one: {identical}",
         rayon::current_num_threads(),
         args.iters,
         args.warmup,
-        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+        load.split_whitespace().take(3).collect::<Vec<_>>().join(" "),
+        args.engine
     );
     println!();
-    println!("| layer | op | median ms | mean ms | share | MFLOP | GFLOP/s | flex conv path |");
+    println!("| layer | op | median ms | mean ms | share | MFLOP | GFLOP/s | {} conv path |", args.engine);
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |");
     let mut rows = Vec::new();
     for k in &order {

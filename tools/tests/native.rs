@@ -96,3 +96,52 @@ fn runs_on_either_engine_give_the_same_vehicles_and_trajectories() {
     }
     assert!(compared >= 10 && vehicles > 0, "{compared} runs, {vehicles} vehicles compared");
 }
+
+/// The slots of a frame's radar graph as the native module and the batch upload read them
+/// (`radar_slots`, gathered sweep by sweep in parallel): the same slots, features, active cells
+/// and numbering as pushing every associated slot one by one in (frame, sweep, slot) order —
+/// for one frame and for a batch of two different frames.
+#[test]
+fn radar_slots_equal_pushing_each_slot_in_order() {
+    use liranet::features::radar::RADAR_FEATURE_DIM;
+    use liranet::model::input::{radar_slots, RadarSlots};
+    let sc = Scene::simulate(&SceneConfig::new(9107, 2.5));
+    let p = pipeline(CpuEngine::Native);
+    sc.set_map(&p).unwrap();
+    // Two frames 0.4 s apart, each built when its sweep arrives (the buffers keep only the
+    // history window).
+    let (mut first, mut frames) = (None, Vec::new());
+    for e in &sc.events {
+        e.push(&p).unwrap();
+        if let Event::Lidar { t, .. } = e {
+            let dt = *t - *first.get_or_insert(*t);
+            if (frames.is_empty() && dt >= 1_000_000) || (frames.len() == 1 && dt >= 1_400_000) {
+                frames.push(p.inputs(*t).unwrap());
+            }
+        }
+    }
+    assert_eq!(frames.len(), 2, "two reference times in the scene");
+    for batch in [vec![&frames[0]], vec![&frames[0], &frames[1]]] {
+        let got = radar_slots(&batch).expect("a radar graph");
+        let idx = &batch[0].radar.index.shape;
+        let [ms, hr, wr, k] = [idx[0], idx[1], idx[2], idx[3]];
+        let mut want = RadarSlots::new(batch.len(), ms, hr, wr);
+        for (bi, f) in batch.iter().enumerate() {
+            for (slot, &j) in f.radar.index.data.iter().enumerate() {
+                if j >= 0 {
+                    want.push_flat(bi, slot, k, &f.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
+                }
+            }
+        }
+        assert!(want.slots() > 100, "a frame with radar slots ({})", want.slots());
+        assert_eq!(got.grid(), want.grid());
+        assert_eq!(got.slots(), want.slots());
+        assert_eq!(got.active_cells(), want.active_cells(), "active cells, in order");
+        for m in 0..ms {
+            let (gf, gc) = got.sweep(m);
+            let (wf, wc) = want.sweep(m);
+            assert_eq!(gc, wc, "sweep {m}: each slot's active cell");
+            assert_eq!(gf, wf, "sweep {m}: features");
+        }
+    }
+}

@@ -218,11 +218,17 @@ impl Act {
         assert_eq!(data.len(), c * h * w, "CHW buffer of {} floats for [{c}, {h}, {w}]", data.len());
         assert_eq!(out.len(), c * h * w, "from_chw_in: destination of {} floats", out.len());
         if c > 0 && w > 0 {
+            // By output row, in blocks of `BX` pixels (`BX · c` floats, a few kB: the block stays in
+            // L1 while each channel's `BX` contiguous source floats are spread into it).
+            const BX: usize = 16;
             for_chunks(&mut out, w * c, |y, row| {
-                for ch in 0..c {
-                    let src = &data[(ch * h + y) * w..(ch * h + y + 1) * w];
-                    for (x, v) in src.iter().enumerate() {
-                        row[x * c + ch] = *v;
+                for (bi, blk) in row.chunks_mut(BX * c).enumerate() {
+                    let (x0, n) = (bi * BX, blk.len() / c);
+                    for ch in 0..c {
+                        let src = &data[(ch * h + y) * w + x0..][..n];
+                        for (d, v) in blk[ch..].iter_mut().step_by(c).zip(src) {
+                            *d = *v;
+                        }
                     }
                 }
             });
@@ -405,6 +411,9 @@ impl ConvLayer {
         if self.k == 3 && self.stride == 1 && self.pad == 1 && ow >= 4 {
             return self.forward_3x3(x, dst, ldc, off, relu);
         }
+        if self.k == 3 && self.stride == 2 && self.pad == 1 && ow >= 4 {
+            return self.forward_3x3_s2(x, dst, ldc, off, relu);
+        }
         if direct {
             dst.par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
                 let pixels = c.len() / ldc;
@@ -507,6 +516,99 @@ impl ConvLayer {
         });
     }
 
+    /// The 3×3, stride 2, padding 1 convolution without im2col, as [`Self::forward_3x3`] does the
+    /// stride-1 one. Output pixel `(i, x)` of a tile reads, for kernel row `ky`, the `3·cin`
+    /// contiguous floats at padded column `2x` of padded input row `2i + ky` (tile-relative). The
+    /// tile's `2R + 1` input rows, zero-padded to an even width `wq ≥ w + 2`, are copied into a
+    /// slab with the even rows first and the odd rows after them, so that for each `ky` the rows
+    /// the `R` output rows read are consecutive slab rows (`ky` = 0: even rows 0 .. R, 1: odd rows,
+    /// 2: even rows 1 .. R + 1). With `P = wq / 2`, output pixel `(i, x)` is then row
+    /// `p = i·P + x` of a sliding-window matrix of row stride `2·cin` (row `i` of the slab is
+    /// `wq·cin = P·2·cin` floats on): one gemm with `k = 3·cin` per kernel row over the tile,
+    /// the rows `x ≥ ow` (one or two per output row) computed and dropped. The slab is about
+    /// 4·cin floats per output pixel, against im2col's 9·cin.
+    fn forward_3x3_s2(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
+        let (h, w, cin, n) = (x.h, x.w, self.cin, self.cout);
+        let (oh, ow) = self.out_hw(h, w);
+        let wq = (w + 2).next_multiple_of(2);
+        let pq = wq / 2;
+        debug_assert!(ow < pq);
+        let threads = rayon::current_num_threads().max(1);
+        let by_cache = (TILE_FLOATS / (pq * (4 * cin + n))).max(1);
+        let rows = by_cache.min(oh.div_ceil(threads)).max(1);
+        let dense = x.stride == cin && x.off == 0;
+        let bias = &self.bias[..n];
+        let kr = 3 * cin;
+        dst[..oh * ow * ldc].par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
+            let y0 = t * rows;
+            let r = c.len() / (ow * ldc);
+            COL.with_borrow_mut(|buf| {
+                let row_len = wq * cin;
+                let slab_len = (2 * r + 1) * row_len;
+                if buf.len() < slab_len + r * pq * n {
+                    buf.resize(slab_len + r * pq * n, 0.0);
+                }
+                let (slab, out) = buf.split_at_mut(slab_len);
+                // Tile-relative input row j (padded row 2·y0 + j, input row 2·y0 + j − 1) goes to
+                // slab row j / 2 (even j) or r + 1 + j / 2 (odd j).
+                for j in 0..2 * r + 1 {
+                    let at = if j % 2 == 0 { j / 2 } else { r + 1 + j / 2 };
+                    let srow = &mut slab[at * row_len..(at + 1) * row_len];
+                    let iy = (2 * y0 + j) as isize - 1;
+                    if iy < 0 || iy as usize >= h {
+                        srow.fill(0.0);
+                        continue;
+                    }
+                    let base = iy as usize * w;
+                    srow[..cin].fill(0.0);
+                    srow[(w + 1) * cin..].fill(0.0);
+                    let inner = &mut srow[cin..(w + 1) * cin];
+                    if dense {
+                        inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]);
+                    } else {
+                        for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
+                            let at = (base + px) * x.stride + x.off;
+                            d.copy_from_slice(&x.data[at..at + cin]);
+                        }
+                    }
+                }
+                // The last output row's rows from x = ow on are not needed (and would read past
+                // the slab's last row).
+                let m = (r - 1) * pq + ow;
+                let out = &mut out[..r * pq * n];
+                for ky in 0..3 {
+                    let first = match ky {
+                        0 => 0,
+                        1 => r + 1,
+                        _ => 1,
+                    };
+                    let a = &slab[first * row_len..];
+                    let wk = &self.w[ky * kr * n..(ky + 1) * kr * n];
+                    if ky == 0 {
+                        gemm(m, kr, n, a, 2 * cin, wk, out, n);
+                    } else {
+                        gemm_add(m, kr, n, a, 2 * cin, wk, out, n);
+                    }
+                }
+                for (orow, crow) in out.chunks_exact(pq * n).zip(c.chunks_exact_mut(ow * ldc)) {
+                    for (o, px) in orow.chunks_exact(n).zip(crow.chunks_exact_mut(ldc)) {
+                        let d = &mut px[off..off + n];
+                        if relu {
+                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
+                                let x = *v + *b;
+                                *d = if x > 0.0 { x } else { 0.0 };
+                            }
+                        } else {
+                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
+                                *d = *v + *b;
+                            }
+                        }
+                    }
+                }
+            });
+        });
+    }
+
     /// The im2col rows of output rows `y0 .. y0 + rows` (each `ow` pixels) into `col`
     /// (`[rows·ow, k·k·cin]`, zeros where the kernel reaches into the padding).
     fn im2col(&self, x: View<'_>, y0: usize, rows: usize, ow: usize, col: &mut [f32]) {
@@ -575,9 +677,21 @@ mod tests {
     #[test]
     fn convolutions_equal_burns() {
         let d = Device::flex();
-        // 3×3 stride 1 runs the implicit path from 4 columns up (the first and the two after the
-        // strided ones; one tile row and several), im2col below (the last).
-        for &(cin, cout, k, s, h, w) in &[(5, 7, 3, 1, 13, 11), (30, 32, 3, 2, 24, 21), (12, 9, 1, 1, 7, 10), (3, 8, 3, 2, 9, 9), (40, 24, 3, 1, 1, 6), (48, 24, 3, 1, 37, 30), (16, 24, 3, 1, 1, 1)] {
+        // 3×3 stride 1 and stride 2 run the implicit paths from 4 output columns up (stride 1:
+        // the first and the two after the strided ones, one tile row and several; stride 2: even
+        // and odd widths and heights, one tile and two), im2col below (the last two).
+        for &(cin, cout, k, s, h, w) in &[
+            (5, 7, 3, 1, 13, 11),
+            (30, 32, 3, 2, 24, 21),
+            (12, 9, 1, 1, 7, 10),
+            (3, 8, 3, 2, 9, 9),
+            (40, 24, 3, 1, 1, 6),
+            (48, 24, 3, 1, 37, 30),
+            (16, 24, 3, 2, 37, 30),
+            (7, 5, 3, 2, 40, 41),
+            (16, 24, 3, 1, 1, 1),
+            (4, 6, 3, 2, 5, 5),
+        ] {
             let p = k / 2;
             let conv = Conv2dConfig::new([cin, cout], [k, k]).with_stride([s, s]).with_padding(PaddingConfig2d::Explicit(p, p, p, p)).init(&d);
             let input = rand(cin * h * w, (cin * 31 + k) as u64);

@@ -76,41 +76,47 @@ struct Block {
 
 impl Block {
     /// The block on its three inputs (the same view three times but for block 1), at `x1`'s size.
-    fn forward(&self, x1: View<'_>, x2: View<'_>, x4: View<'_>, pool: &Pool) -> Act {
+    /// `names` are its layers' names for `mark` (b1, b2, b4a, b4b, fuse: [`NativeDense::forward_marked`]).
+    fn forward(&self, x1: View<'_>, x2: View<'_>, x4: View<'_>, pool: &Pool, names: [&'static str; 5], mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
         let (h, w) = self.b1.out_hw(x1.h, x1.w);
         let b = self.branch;
         // Every channel of the concatenation is written by one of the three branches.
         let mut cat = pool.act(h, w, 3 * b);
         self.b1.forward_into(x1, &mut cat, 0);
-        let branch_into = |layers: &[&Layer], x: View<'_>, cat: &mut Act, off: usize| {
+        mark(names[0], "conv");
+        let mut branch_into = |layers: &[(&Layer, &'static str)], x: View<'_>, cat: &mut Act, off: usize| {
             // Straight into the slice when no resizing is needed; else through a temporary.
             let mut t: Option<Act> = None;
-            for (i, l) in layers.iter().enumerate() {
+            for (i, &(l, name)) in layers.iter().enumerate() {
                 let input = t.as_ref().map_or(x, |a| a.view());
                 let last = i + 1 == layers.len();
                 if last && l.out_hw(input.h, input.w) == (h, w) {
                     l.forward_into(input, cat, off);
+                    mark(name, "conv");
                     if let Some(t) = t {
                         pool.give_act(t);
                     }
                     return;
                 }
                 let next = l.forward(input, pool);
+                mark(name, "conv");
                 if let Some(t) = t.replace(next) {
                     pool.give_act(t);
                 }
             }
-            let t = t.expect("at least one layer");
+            let (t, name) = (t.expect("at least one layer"), layers[layers.len() - 1].1);
             let ldc = cat.c;
             resize_into(t.view(), h, w, &mut cat.data, ldc, off);
+            mark(name, "resize");
             pool.give_act(t);
         };
-        branch_into(&[&self.b2], x2, &mut cat, b);
+        branch_into(&[(&self.b2, names[1])], x2, &mut cat, b);
         match &self.b4b {
-            Some(l) => branch_into(&[&self.b4a, l], x4, &mut cat, 2 * b),
-            None => branch_into(&[&self.b4a], x4, &mut cat, 2 * b),
+            Some(l) => branch_into(&[(&self.b4a, names[2]), (l, names[3])], x4, &mut cat, 2 * b),
+            None => branch_into(&[(&self.b4a, names[2])], x4, &mut cat, 2 * b),
         }
         let out = self.fuse.forward(cat.view(), pool);
+        mark(names[4], "fuse.conv");
         pool.give_act(cat);
         out
     }
@@ -224,16 +230,20 @@ impl NativeDense {
 
     /// Scale `i` (1 or 2) of the stems' concatenation `[lidar | map | radar]` from scale `i − 1`'s:
     /// each modality's stem convolves its own slice of the previous scale into its slice.
-    fn next_scale(&self, i: usize, prev: &Act, r: usize) -> Act {
+    fn next_scale(&self, i: usize, prev: &Act, r: usize, mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
         let (lp, mp) = (self.lidar[i - 1].conv.cout, self.map[i - 1].conv.cout);
         let (lc, mc) = (self.lidar[i].conv.cout, self.map[i].conv.cout);
         let (h, w) = self.lidar[i].out_hw(prev.h, prev.w);
         // Every channel written by one of the stems.
         let mut x = self.pool.act(h, w, lc + mc + r);
+        const NAMES: [[&str; 3]; 2] = [["lidar_stem2", "map_stem2", "radar_down1"], ["lidar_stem3", "map_stem3", "radar_down2"]];
         self.lidar[i].forward_into(prev.slice(0, lp), &mut x, 0);
+        mark(NAMES[i - 1][0], "conv");
         self.map[i].forward_into(prev.slice(lp, mp), &mut x, lc);
+        mark(NAMES[i - 1][1], "conv");
         if r > 0 {
             self.radar_down[i - 1].forward_into(prev.slice(lp + mp, r), &mut x, lc + mc);
+            mark(NAMES[i - 1][2], "conv");
         }
         x
     }
@@ -246,12 +256,26 @@ impl NativeDense {
     /// The dense forward of one frame's built inputs, as `Pipeline::run` does it: the radar
     /// module on the inputs' associated slots, then [`Self::forward`] on the rasters.
     pub fn forward_bev(&self, inputs: &BevInputs) -> DenseOutput {
-        let radar = match (&self.radar, crate::model::input::radar_slots(&[inputs])) {
+        self.forward_bev_marked(inputs, &mut |_, _| {})
+    }
+
+    /// [`Self::forward_bev`] calling `mark(layer, op)` as each step ends (the radar slots'
+    /// gathering and module, then [`Self::forward_marked`]'s steps), for per-layer timing
+    /// (`tools/examples/forward_layers.rs --engine native`); the same computation.
+    pub fn forward_bev_marked(&self, inputs: &BevInputs, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
+        let slots = crate::model::input::radar_slots(&[inputs]);
+        if self.radar.is_some() {
+            mark("radar_module", "slots");
+        }
+        let radar = match (&self.radar, slots) {
             (Some(module), Some(slots)) => module.forward(&slots),
             _ => None,
         };
+        if self.radar.is_some() {
+            mark("radar_module", "mlps");
+        }
         let (l, m) = (&inputs.lidar, &inputs.map);
-        let out = self.forward(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref());
+        let out = self.forward_marked(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref(), mark);
         if let (Some(module), Some(a)) = (&self.radar, radar) {
             module.recycle(a);
         }
@@ -274,44 +298,64 @@ impl NativeDense {
     /// `[C, h, w]` channels-first (as the features stage makes them), `radar` the radar feature
     /// module's output `[hr, wr, R]` ([`NativeRadar::forward`]; `None` without radar).
     pub fn forward(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: Option<&Act>) -> DenseOutput {
+        self.forward_marked(lidar, lidar_chw, map, map_chw, radar, &mut |_, _| {})
+    }
+
+    /// [`Self::forward`] calling `mark(layer, op)` as each step ends — the layer names of burn's
+    /// `LiRaNet::forward_profiled` (`lidar_stem1`, `block1.b2`, `fpn.lateral1`, …) — for
+    /// per-layer timing; the same computation.
+    pub fn forward_marked(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: Option<&Act>, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
         let pool = &self.pool;
         let chw = |data: &[f32], [c, h, w]: [usize; 3]| Act::from_chw_in(data, c, h, w, pool.take(c * h * w));
         let (xl, xm) = (chw(lidar, lidar_chw), chw(map, map_chw));
+        mark("input", "to_channels_last");
         let r = if radar.is_some() { self.radar_channels } else { 0 };
         let (l1c, m1c) = (self.lidar[0].conv.cout, self.map[0].conv.cout);
         // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
         let (h1, w1) = self.lidar[0].out_hw(xl.h, xl.w);
         let mut x1 = pool.act(h1, w1, l1c + m1c + r); // every channel written below
         self.lidar[0].forward_into(xl.view(), &mut x1, 0);
+        mark("lidar_stem1", "conv");
         self.map[0].forward_into(xm.view(), &mut x1, l1c);
+        mark("map_stem1", "conv");
         if let Some(ra) = radar {
             assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
             let ldc = x1.c;
             resize_into(ra.view(), h1, w1, &mut x1.data, ldc, l1c + m1c);
+            mark("radar_module", "resize");
         }
-        let x2 = self.next_scale(1, &x1, r);
-        let x3 = self.next_scale(2, &x2, r);
+        let x2 = self.next_scale(1, &x1, r, mark);
+        let x3 = self.next_scale(2, &x2, r, mark);
         let give = |a: Act| pool.give_act(a);
         give(xl);
         give(xm);
-        let b1 = self.block1.forward(x1.view(), x2.view(), x3.view(), pool);
+        let b1 = self.block1.forward(x1.view(), x2.view(), x3.view(), pool, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], mark);
         [x1, x2, x3].into_iter().for_each(give);
         let d2 = self.down2.forward(b1.view(), pool);
-        let b2 = self.block2.forward(d2.view(), d2.view(), d2.view(), pool);
+        mark("down2", "conv");
+        let b2 = self.block2.forward(d2.view(), d2.view(), d2.view(), pool, ["block2.b1", "block2.b2", "block2.b4a", "block2.b4b", "block2"], mark);
         give(d2);
         let d3 = self.down3.forward(b2.view(), pool);
-        let b3 = self.block3.forward(d3.view(), d3.view(), d3.view(), pool);
+        mark("down3", "conv");
+        let b3 = self.block3.forward(d3.view(), d3.view(), d3.view(), pool, ["block3.b1", "block3.b2", "block3.b4a", "block3.b4b", "block3"], mark);
         give(d3);
         // Feature pyramid: p2 = lateral2(b2) + up(lateral3(b3)); p1 = relu(lateral1(b1) + up(p2)).
         let p3 = self.lateral[2].forward(b3.view(), pool);
+        mark("fpn.lateral3", "conv");
         let mut p2 = self.lateral[1].forward(b2.view(), pool);
+        mark("fpn.lateral2", "conv");
         add_resized(&mut p2, &p3);
+        mark("fpn.lateral2", "add_up");
         let mut p1 = self.lateral[0].forward(b1.view(), pool);
+        mark("fpn.lateral1", "conv");
         add_resized(&mut p1, &p2);
         relu(&mut p1);
+        mark("fpn.lateral1", "add_up_relu");
         [b1, b2, b3, p3, p2].into_iter().for_each(give);
         let hidden = self.det_hidden.forward(p1.view(), pool);
+        mark("det_hidden", "conv");
         let det = self.det_out.forward(hidden.view(), pool);
+        mark("det_out", "conv");
         give(hidden);
         DenseOutput { det, features: p1 }
     }
