@@ -455,7 +455,6 @@ impl ConvLayer {
         let threads = rayon::current_num_threads().max(1);
         let by_cache = (TILE_FLOATS / (wp * (cin + n))).max(1);
         let rows = by_cache.min(h.div_ceil(threads)).max(1);
-        let dense = x.stride == cin && x.off == 0;
         let bias = &self.bias[..n];
         let kr = 3 * cin; // one kernel row's taps
         dst[..h * w * ldc].par_chunks_mut(rows * w * ldc).enumerate().for_each(|(t, c)| {
@@ -469,23 +468,7 @@ impl ConvLayer {
                 }
                 let (slab, out) = buf.split_at_mut(slab_len);
                 for (i, srow) in slab.chunks_exact_mut(wp * cin).enumerate() {
-                    let iy = (y0 + i) as isize - 1;
-                    if iy < 0 || iy as usize >= h {
-                        srow.fill(0.0);
-                        continue;
-                    }
-                    let base = iy as usize * w;
-                    srow[..cin].fill(0.0);
-                    srow[(wp - 1) * cin..].fill(0.0);
-                    let inner = &mut srow[cin..(wp - 1) * cin];
-                    if dense {
-                        inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]);
-                    } else {
-                        for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
-                            let at = (base + px) * x.stride + x.off;
-                            d.copy_from_slice(&x.data[at..at + cin]);
-                        }
-                    }
+                    padded_row(x, (y0 + i) as isize - 1, srow);
                 }
                 let out = &mut out[..r * wp * n];
                 for ky in 0..3 {
@@ -497,21 +480,7 @@ impl ConvLayer {
                         gemm_add(m, kr, n, a, cin, wk, out, n);
                     }
                 }
-                for (orow, crow) in out.chunks_exact(wp * n).zip(c.chunks_exact_mut(w * ldc)) {
-                    for (o, px) in orow.chunks_exact(n).zip(crow.chunks_exact_mut(ldc)) {
-                        let d = &mut px[off..off + n];
-                        if relu {
-                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
-                                let x = *v + *b;
-                                *d = if x > 0.0 { x } else { 0.0 };
-                            }
-                        } else {
-                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
-                                *d = *v + *b;
-                            }
-                        }
-                    }
-                }
+                write_tile(out, wp * n, c, w * ldc, ldc, off, bias, relu);
             });
         });
     }
@@ -536,7 +505,6 @@ impl ConvLayer {
         let threads = rayon::current_num_threads().max(1);
         let by_cache = (TILE_FLOATS / (pq * (4 * cin + n))).max(1);
         let rows = by_cache.min(oh.div_ceil(threads)).max(1);
-        let dense = x.stride == cin && x.off == 0;
         let bias = &self.bias[..n];
         let kr = 3 * cin;
         dst[..oh * ow * ldc].par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
@@ -553,24 +521,7 @@ impl ConvLayer {
                 // slab row j / 2 (even j) or r + 1 + j / 2 (odd j).
                 for j in 0..2 * r + 1 {
                     let at = if j % 2 == 0 { j / 2 } else { r + 1 + j / 2 };
-                    let srow = &mut slab[at * row_len..(at + 1) * row_len];
-                    let iy = (2 * y0 + j) as isize - 1;
-                    if iy < 0 || iy as usize >= h {
-                        srow.fill(0.0);
-                        continue;
-                    }
-                    let base = iy as usize * w;
-                    srow[..cin].fill(0.0);
-                    srow[(w + 1) * cin..].fill(0.0);
-                    let inner = &mut srow[cin..(w + 1) * cin];
-                    if dense {
-                        inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]);
-                    } else {
-                        for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
-                            let at = (base + px) * x.stride + x.off;
-                            d.copy_from_slice(&x.data[at..at + cin]);
-                        }
-                    }
+                    padded_row(x, (2 * y0 + j) as isize - 1, &mut slab[at * row_len..(at + 1) * row_len]);
                 }
                 // The last output row's rows from x = ow on are not needed (and would read past
                 // the slab's last row).
@@ -590,21 +541,7 @@ impl ConvLayer {
                         gemm_add(m, kr, n, a, 2 * cin, wk, out, n);
                     }
                 }
-                for (orow, crow) in out.chunks_exact(pq * n).zip(c.chunks_exact_mut(ow * ldc)) {
-                    for (o, px) in orow.chunks_exact(n).zip(crow.chunks_exact_mut(ldc)) {
-                        let d = &mut px[off..off + n];
-                        if relu {
-                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
-                                let x = *v + *b;
-                                *d = if x > 0.0 { x } else { 0.0 };
-                            }
-                        } else {
-                            for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
-                                *d = *v + *b;
-                            }
-                        }
-                    }
-                }
+                write_tile(out, pq * n, c, ow * ldc, ldc, off, bias, relu);
             });
         });
     }
@@ -643,6 +580,53 @@ impl ConvLayer {
                             d.copy_from_slice(&x.data[at..at + cin]);
                         }
                     }
+                }
+            }
+        }
+    }
+}
+
+/// Input row `iy` of `x` (zeros when it lies in the padding) into `srow`, a slab row of `x.c`
+/// channels a pixel: one zero pixel, the row's `w` pixels, then zero pixels to the end (one, or
+/// two when the slab's width was rounded up to an even count).
+fn padded_row(x: View<'_>, iy: isize, srow: &mut [f32]) {
+    let (h, w, cin) = (x.h, x.w, x.c);
+    if iy < 0 || iy as usize >= h {
+        srow.fill(0.0);
+        return;
+    }
+    let base = iy as usize * w;
+    srow[..cin].fill(0.0);
+    srow[(w + 1) * cin..].fill(0.0);
+    let inner = &mut srow[cin..(w + 1) * cin];
+    if x.stride == cin && x.off == 0 {
+        inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]);
+    } else {
+        for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
+            let at = (base + px) * x.stride + x.off;
+            d.copy_from_slice(&x.data[at..at + cin]);
+        }
+    }
+}
+
+/// A slab tile's gemm result `out` (rows of `out_row` floats, `n = bias.len()` channels a pixel,
+/// pad pixels at the end of each row) into the destination tile `c` (rows of `c_row` floats,
+/// pixel stride `ldc`, channels `off .. off + n`), bias added and, when `relu`, ReLU applied;
+/// the pad pixels dropped.
+#[allow(clippy::too_many_arguments)]
+fn write_tile(out: &[f32], out_row: usize, c: &mut [f32], c_row: usize, ldc: usize, off: usize, bias: &[f32], relu: bool) {
+    let n = bias.len();
+    for (orow, crow) in out.chunks_exact(out_row).zip(c.chunks_exact_mut(c_row)) {
+        for (o, px) in orow.chunks_exact(n).zip(crow.chunks_exact_mut(ldc)) {
+            let d = &mut px[off..off + n];
+            if relu {
+                for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
+                    let x = *v + *b;
+                    *d = if x > 0.0 { x } else { 0.0 };
+                }
+            } else {
+                for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
+                    *d = *v + *b;
                 }
             }
         }
