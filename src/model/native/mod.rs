@@ -268,12 +268,9 @@ impl NativeDense {
             mark("radar_module", "slots");
         }
         let radar = match (&self.radar, slots) {
-            (Some(module), Some(slots)) => module.forward(&slots),
+            (Some(module), Some(slots)) => module.forward_marked(&slots, mark),
             _ => None,
         };
-        if self.radar.is_some() {
-            mark("radar_module", "mlps");
-        }
         let (l, m) = (&inputs.lidar, &inputs.map);
         let out = self.forward_marked(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref(), mark);
         if let (Some(module), Some(a)) = (&self.radar, radar) {

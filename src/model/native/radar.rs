@@ -69,6 +69,13 @@ impl NativeRadar {
     /// The module on one frame's slots → `[Hr, Wr, R]`. `None` when `slots` is not one frame of
     /// this module's sweeps and edge-feature width.
     pub fn forward(&self, slots: &RadarSlots) -> Option<Act> {
+        self.forward_marked(slots, &mut |_, _| {})
+    }
+
+    /// [`Self::forward`] calling `mark("radar_module", step)` as each step ends (the background
+    /// fill, the spatial MLPs, the per-cell sums, the temporal MLP, the scatter), for per-step
+    /// timing; the same computation.
+    pub fn forward_marked(&self, slots: &RadarSlots, mark: &mut dyn FnMut(&'static str, &'static str)) -> Option<Act> {
         let (batch, h, w) = slots.grid();
         let ms = self.spatial.len();
         if batch != 1 || slots.sweeps() != ms {
@@ -83,6 +90,7 @@ impl NativeRadar {
         for px in out.data.chunks_exact_mut(r) {
             px.copy_from_slice(&self.background);
         }
+        mark("radar_module", "background");
         if u == 0 {
             return Some(out);
         }
@@ -102,6 +110,7 @@ impl NativeRadar {
             l2.forward_into(hidden, s, false, g);
             true
         });
+        mark("radar_module", "spatial_mlps");
         let fused = ok.then(|| self.cat.zeros(u * ms * c, |cat| {
             for (m, (_, g)) in bufs.iter().enumerate() {
                 let (_, cell) = slots.sweep(m);
@@ -112,6 +121,7 @@ impl NativeRadar {
                     }
                 }
             }
+            mark("radar_module", "cell_sums");
             // Temporal on the active cells, in parallel chunks.
             cat.par_chunks(CELLS_PER_CHUNK * ms * c)
                 .flat_map_iter(|chunk| {
@@ -125,6 +135,7 @@ impl NativeRadar {
         }));
         self.sweep_bufs.put(bufs);
         let fused = fused?;
+        mark("radar_module", "temporal_mlp");
         // Scattered as burn does it: background + (fused − background).
         for (row, &flat) in fused.chunks_exact(r).zip(cells) {
             let dst = &mut out.data[flat as usize * r..][..r];
@@ -132,6 +143,7 @@ impl NativeRadar {
                 *d += *f - *b;
             }
         }
+        mark("radar_module", "scatter");
         Some(out)
     }
 
