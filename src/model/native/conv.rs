@@ -139,11 +139,11 @@ pub fn with_thread_kept<T: Default, R>(key: &'static std::thread::LocalKey<std::
 pub struct Scratch(Kept<Vec<f32>>);
 
 impl Scratch {
-    /// `f` on `len` zeros (the buffer's first `len` floats, cleared).
-    pub fn zeros<R>(&self, len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
+    /// `f` on `len` floats of unspecified value (whatever the buffer held; `f` writes before it
+    /// reads), so that a caller can clear it in parallel.
+    pub fn with_len<R>(&self, len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
         let mut v = self.0.take();
-        v.clear();
-        v.resize(len, 0.0);
+        fit(&mut v, len);
         let r = f(&mut v[..]);
         self.0.put(v);
         r
@@ -728,7 +728,8 @@ mod tests {
     }
 
     /// A buffer comes back only for its own size (so misfits cannot pile up), the most recently
-    /// given first; the pool keeps at most `POOL_BUFFERS`; a scratch buffer is zeros each time.
+    /// given first; the pool keeps at most `POOL_BUFFERS`; a scratch buffer keeps its contents
+    /// and its capacity.
     #[test]
     fn pool_hands_buffers_back_by_exact_size() {
         let pool = Pool::default();
@@ -746,9 +747,13 @@ mod tests {
         assert_eq!(pool.kept(), POOL_BUFFERS);
         assert_eq!(pool.take(1).len(), 1);
         assert_eq!(pool.kept(), POOL_BUFFERS, "the oldest (size 1) went: the 1-float buffer was new");
+        // A scratch buffer keeps what the last call left, and grows to the next power of two.
         let s = Scratch::default();
-        s.zeros(4, |v| v.copy_from_slice(&[1.0, 2.0, 3.0, 4.0]));
-        assert_eq!(s.zeros(6, |v| v.to_vec()), vec![0.0; 6]);
+        s.with_len(4, |v| v.copy_from_slice(&[1.0, 2.0, 3.0, 4.0]));
+        assert_eq!(s.with_len(3, |v| v.to_vec()), vec![1.0, 2.0, 3.0]);
+        let (len, ptr) = s.with_len(6, |v| (v.len(), v.as_ptr()));
+        assert_eq!(len, 6);
+        assert_eq!(s.with_len(8, |v| v.as_ptr()), ptr, "grown to 8 for 6 floats: no new buffer for 8");
     }
 
     #[test]

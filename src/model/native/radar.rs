@@ -17,8 +17,8 @@ use crate::model::input::RadarSlots;
 use crate::model::radar::RadarFeatures;
 
 thread_local! {
-    /// Each thread's hidden rows of the temporal MLP for one chunk of cells.
-    static HIDDEN: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// Each thread's hidden and output rows of the temporal MLP for one chunk of cells.
+    static HIDDEN: std::cell::RefCell<(Vec<f32>, Vec<f32>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
 /// Active cells per parallel chunk of the temporal MLP.
@@ -39,6 +39,8 @@ pub struct NativeRadar {
     cat: Scratch,
     /// Per sweep, `g^m`'s hidden and output rows, kept from one frame to the next.
     sweep_bufs: Kept<Vec<(Vec<f32>, Vec<f32>)>>,
+    /// The temporal MLP's output `[U, R]`, kept from one frame to the next.
+    fused: Kept<Vec<f32>>,
 }
 
 impl NativeRadar {
@@ -53,7 +55,7 @@ impl NativeRadar {
             return None;
         }
         let background = t2.forward(&t1.forward(&vec![0.0; t1.d_in], 1, true), 1, false);
-        Some(NativeRadar { spatial, t1, t2, background, pool: Pool::default(), cat: Scratch::default(), sweep_bufs: Default::default() })
+        Some(NativeRadar { spatial, t1, t2, background, pool: Pool::default(), cat: Scratch::default(), sweep_bufs: Default::default(), fused: Default::default() })
     }
 
     /// Output channels R.
@@ -111,38 +113,48 @@ impl NativeRadar {
             true
         });
         mark("radar_module", "spatial_mlps");
-        let fused = ok.then(|| self.cat.zeros(u * ms * c, |cat| {
-            for (m, (_, g)) in bufs.iter().enumerate() {
-                let (_, cell) = slots.sweep(m);
-                for (row, &a) in g.chunks_exact(c).zip(cell) {
-                    let dst = &mut cat[a as usize * ms * c + m * c..][..c];
-                    for (d, v) in dst.iter_mut().zip(row) {
-                        *d += *v;
+        let mut fused = self.fused.take();
+        if ok {
+            self.cat.with_len(u * ms * c, |cat| {
+                // The per-cell sums, sweep by sweep in slot order. (Blocks of cells in parallel,
+                // each scanning every slot for its own, measured no faster: 2026-12-16.)
+                let row = ms * c;
+                cat.fill(0.0);
+                for (m, (_, g)) in bufs.iter().enumerate() {
+                    let (_, cell) = slots.sweep(m);
+                    for (v, &a) in g.chunks_exact(c).zip(cell) {
+                        for (d, v) in cat[a as usize * row + m * c..][..c].iter_mut().zip(v) {
+                            *d += *v;
+                        }
                     }
                 }
-            }
-            mark("radar_module", "cell_sums");
-            // Temporal on the active cells, in parallel chunks.
-            cat.par_chunks(CELLS_PER_CHUNK * ms * c)
-                .flat_map_iter(|chunk| {
-                    let n = chunk.len() / (ms * c);
-                    with_thread_kept(&HIDDEN, |hidden| {
+                mark("radar_module", "cell_sums");
+                // Temporal on the active cells, in parallel chunks, into the kept output.
+                super::conv::fit(&mut fused, u * r);
+                fused.par_chunks_mut(CELLS_PER_CHUNK * r).zip(cat.par_chunks(CELLS_PER_CHUNK * row)).for_each(|(dst, chunk)| {
+                    let n = chunk.len() / row;
+                    with_thread_kept(&HIDDEN, |(hidden, o)| {
                         self.t1.forward_into(chunk, n, true, hidden);
-                        self.t2.forward(hidden, n, false)
+                        self.t2.forward_into(hidden, n, false, o);
+                        dst.copy_from_slice(&o[..n * r]);
                     })
-                })
-                .collect::<Vec<f32>>()
-        }));
+                });
+            });
+        }
         self.sweep_bufs.put(bufs);
-        let fused = fused?;
+        if !ok {
+            self.fused.put(fused);
+            return None;
+        }
         mark("radar_module", "temporal_mlp");
         // Scattered as burn does it: background + (fused − background).
-        for (row, &flat) in fused.chunks_exact(r).zip(cells) {
+        for (row, &flat) in fused[..u * r].chunks_exact(r).zip(cells) {
             let dst = &mut out.data[flat as usize * r..][..r];
             for ((d, f), b) in dst.iter_mut().zip(row).zip(&self.background) {
                 *d += *f - *b;
             }
         }
+        self.fused.put(fused);
         mark("radar_module", "scatter");
         Some(out)
     }
