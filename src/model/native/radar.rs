@@ -113,8 +113,12 @@ impl NativeRadar {
             true
         });
         mark("radar_module", "spatial_mlps");
+        if !ok {
+            self.sweep_bufs.put(bufs);
+            return None;
+        }
         let mut fused = self.fused.take();
-        if ok {
+        {
             self.cat.with_len(u * ms * c, |cat| {
                 // The per-cell sums, sweep by sweep in slot order. (Blocks of cells in parallel,
                 // each scanning every slot for its own, measured no faster: 2026-12-16.)
@@ -142,10 +146,6 @@ impl NativeRadar {
             });
         }
         self.sweep_bufs.put(bufs);
-        if !ok {
-            self.fused.put(fused);
-            return None;
-        }
         mark("radar_module", "temporal_mlp");
         // Scattered as burn does it: background + (fused − background).
         for (row, &flat) in fused[..u * r].chunks_exact(r).zip(cells) {
