@@ -46,6 +46,12 @@ impl Dense {
     /// of two, so that a buffer kept across frames of varying `n` is rarely reallocated).
     pub(crate) fn forward_into(&self, x: &[f32], n: usize, relu: bool, y: &mut Vec<f32>) {
         super::conv::fit(y, n * self.d_out);
+        self.forward_to(x, n, relu, y);
+    }
+
+    /// [`Dense::forward`] into the slice `y`, exactly `[n, d_out]`.
+    pub(crate) fn forward_to(&self, x: &[f32], n: usize, relu: bool, y: &mut [f32]) {
+        assert_eq!(y.len(), n * self.d_out, "linear: output of {} for {n} × {}", y.len(), self.d_out);
         gemm(n, self.d_in, self.d_out, x, self.d_in, &self.w, y, self.d_out);
         for row in y.chunks_exact_mut(self.d_out) {
             for (v, b) in row.iter_mut().zip(&self.b) {

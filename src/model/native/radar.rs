@@ -1,7 +1,18 @@
 //! The radar feature module of [`crate::model::radar::RadarFeatures`] (paper §3.2) on the host,
-//! channels-last: each sweep's spatial MLP `g^m` on its associated slots as two gemms, the sums
-//! over each cell's slots, the temporal MLP on the active cells, and the grid filled with the
-//! temporal MLP's value for an all-zero input everywhere else.
+//! channels-last, as products over the associated slots only.
+//!
+//! burn's module runs, per sweep m, `g^m = L2_m(ReLU(L1_m(f)))` on the sweep's slots, sums each
+//! cell's slot outputs into its slice of a `[U, M·C]` concatenation, and the temporal MLP
+//! `T2(ReLU(T1(·)))` on that. `L2_m` and `T1` are both linear with no activation between, so
+//! `T1(concat) = b_T1 + Σ_m Σ_{slots s of m in the cell} (h_s · (W2_m · T1_m) + b2_m · T1_m)`,
+//! where `T1_m` is the block of `T1`'s rows that reads sweep m's slice and `h_s` the slot's
+//! hidden row. Here each slot's hidden row goes straight through the folded `[H, T]` product
+//! `A_m = W2_m · T1_m` (computed once, in f64, when the weights are loaded), its rows are added
+//! into their cell's temporal pre-activation, and only `T2` runs per cell. That does the work of
+//! the slots that exist: no zero-filled concatenation and no temporal products on the zero
+//! slices of sweeps a cell has no slot in (most of them: a cell has a slot in ~3 of 5 sweeps on
+//! the compact preset), and the slot products split into even chunks across the threads instead
+//! of one task per sweep.
 //!
 //! Why: on burn the module is a dozen small ops (uploads of the slots, two linears per sweep, a
 //! scatter-add per sweep, a concatenation, the temporal linears, a dense fill and a scatter, a
@@ -11,51 +22,78 @@
 
 use rayon::prelude::*;
 
-use super::conv::{with_thread_kept, Act, Kept, Pool, Scratch};
+use super::conv::{fit, with_thread_kept, Act, Kept, Pool};
 use super::header::Dense;
 use crate::model::input::RadarSlots;
 use crate::model::radar::RadarFeatures;
 
 thread_local! {
-    /// Each thread's hidden and output rows of the temporal MLP for one chunk of cells.
-    static HIDDEN: std::cell::RefCell<(Vec<f32>, Vec<f32>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+    /// Each thread's hidden rows of the spatial MLP for one chunk of slots, or its
+    /// pre-activations of the temporal MLP for one chunk of cells.
+    static HIDDEN: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// Active cells per parallel chunk of the temporal MLP.
-const CELLS_PER_CHUNK: usize = 256;
+/// Slots per parallel chunk of the spatial products (a chunk may span two sweeps).
+const SLOTS_PER_CHUNK: usize = 512;
+
+/// Active cells per parallel chunk of the per-cell sums and the temporal MLP's last layer.
+const CELLS_PER_CHUNK: usize = 512;
 
 /// The radar module's weights in the native layout (burn's `[in, out]` linears as they are).
 #[derive(Debug, Clone)]
 pub struct NativeRadar {
-    /// Per sweep, `g^m`'s two layers.
-    spatial: Vec<(Dense, Dense)>,
-    t1: Dense,
+    /// Per sweep, `g^m`'s first layer `L1_m` (ReLU after it).
+    spatial: Vec<Dense>,
+    /// Per sweep, `L2_m` folded into its block of `T1`: weights `W2_m · T1_m` `[H, T]`, bias
+    /// `b2_m · T1_m` `[T]`.
+    folded: Vec<Dense>,
+    /// `T1`'s own bias `[T]`: every active cell's pre-activation starts from it.
+    t1_bias: Vec<f32>,
     t2: Dense,
     /// The temporal MLP on an all-zero input: the value of every cell without slots.
     background: Vec<f32>,
     /// The output's buffer, reused from one frame to the next.
     pool: Pool,
-    /// The per-cell concatenation `[U, M·C]` (U changes from frame to frame).
-    cat: Scratch,
-    /// Per sweep, `g^m`'s hidden and output rows, kept from one frame to the next.
-    sweep_bufs: Kept<Vec<(Vec<f32>, Vec<f32>)>>,
-    /// The temporal MLP's output `[U, R]`, kept from one frame to the next.
+    /// Each slot's contribution to its cell's temporal pre-activation `[S, T]`, kept from one
+    /// frame to the next.
+    contrib: Kept<Vec<f32>>,
+    /// Each active cell's slots: the start of its run in the list `[U + 1]`, the list of global
+    /// slot numbers `[S]`, and a cursor per cell while filling it; kept.
+    by_cell: Kept<(Vec<u32>, Vec<u32>, Vec<u32>)>,
+    /// The active cells' outputs `[U, R]`, kept.
     fused: Kept<Vec<f32>>,
+}
+
+/// `L2`'s weights `[H, C]` times sweep m's block of `T1` `[C, T]`, and `L2`'s bias `[C]` times
+/// the same block: the folded layer, accumulated in f64.
+fn fold(l2: &Dense, t1_block: &[f32], t: usize) -> Dense {
+    let (h, c) = (l2.d_in, l2.d_out);
+    let mut w = vec![0.0f32; h * t];
+    for i in 0..h {
+        for j in 0..t {
+            w[i * t + j] = (0..c).map(|p| l2.w[i * c + p] as f64 * t1_block[p * t + j] as f64).sum::<f64>() as f32;
+        }
+    }
+    let b = (0..t).map(|j| (0..c).map(|p| l2.b[p] as f64 * t1_block[p * t + j] as f64).sum::<f64>() as f32).collect();
+    Dense { w, b, d_in: h, d_out: t }
 }
 
 impl NativeRadar {
     /// Copies the weights out of burn's module (`None` when they cannot be read back or the
     /// layers do not chain).
     pub(crate) fn from_burn(m: &RadarFeatures) -> Option<NativeRadar> {
-        let spatial = m.spatial.iter().map(|g| Some((Dense::from_burn(&g.l1)?, Dense::from_burn(&g.l2)?))).collect::<Option<Vec<_>>>()?;
+        let layers = m.spatial.iter().map(|g| Some((Dense::from_burn(&g.l1)?, Dense::from_burn(&g.l2)?))).collect::<Option<Vec<_>>>()?;
         let (t1, t2) = (Dense::from_burn(&m.t1)?, Dense::from_burn(&m.t2)?);
-        let c = spatial.first().map_or(0, |(_, l2)| l2.d_out);
-        let chained = !spatial.is_empty() && spatial.iter().all(|(l1, l2)| l1.d_out == l2.d_in && l2.d_out == c) && t1.d_in == spatial.len() * c && t1.d_out == t2.d_in;
+        let c = layers.first().map_or(0, |(_, l2)| l2.d_out);
+        let chained = !layers.is_empty() && layers.iter().all(|(l1, l2)| l1.d_out == l2.d_in && l2.d_out == c) && t1.d_in == layers.len() * c && t1.d_out == t2.d_in;
         if !chained {
             return None;
         }
+        let t = t1.d_out;
         let background = t2.forward(&t1.forward(&vec![0.0; t1.d_in], 1, true), 1, false);
-        Some(NativeRadar { spatial, t1, t2, background, pool: Pool::default(), cat: Scratch::default(), sweep_bufs: Default::default(), fused: Default::default() })
+        let folded = layers.iter().enumerate().map(|(i, (_, l2))| fold(l2, &t1.w[i * c * t..(i + 1) * c * t], t)).collect();
+        let spatial = layers.into_iter().map(|(l1, _)| l1).collect();
+        Some(NativeRadar { spatial, folded, t1_bias: t1.b, t2, background, pool: Pool::default(), contrib: Default::default(), by_cell: Default::default(), fused: Default::default() })
     }
 
     /// Output channels R.
@@ -75,16 +113,23 @@ impl NativeRadar {
     }
 
     /// [`Self::forward`] calling `mark("radar_module", step)` as each step ends (the background
-    /// fill, the spatial MLPs, the per-cell sums, the temporal MLP, the scatter), for per-step
-    /// timing; the same computation.
+    /// fill, the spatial MLPs with the folded products, the index of each cell's slots
+    /// (`cell_sums`), the per-cell sums with the temporal MLP's last layer (`temporal_mlp`), the
+    /// scatter), for per-step timing; the same computation.
     pub fn forward_marked(&self, slots: &RadarSlots, mark: &mut dyn FnMut(&'static str, &'static str)) -> Option<Act> {
         let (batch, h, w) = slots.grid();
         let ms = self.spatial.len();
         if batch != 1 || slots.sweeps() != ms {
             return None;
         }
-        let c = self.spatial[0].1.d_out;
-        let r = self.t2.d_out;
+        let d_in = self.spatial[0].d_in;
+        if (0..ms).any(|m| {
+            let (f, cell) = slots.sweep(m);
+            f.len() != cell.len() * d_in
+        }) {
+            return None;
+        }
+        let (t, r) = (self.t1_bias.len(), self.t2.d_out);
         let cells = slots.active_cells();
         let u = cells.len();
         // Every cell first takes the background, as burn's dense fill does.
@@ -96,63 +141,86 @@ impl NativeRadar {
         if u == 0 {
             return Some(out);
         }
-        // Spatial: per sweep, g^m on its slots (the sweeps in parallel), then each slot's output
-        // added to its cell's slice of the concatenation [U, M·C], in slot order.
-        let d_in = self.spatial[0].0.d_in;
-        let mut bufs = self.sweep_bufs.take();
-        bufs.resize_with(ms, Default::default);
-        let ok = bufs.par_iter_mut().enumerate().all(|(m, (hidden, g))| {
-            let (f, cell) = slots.sweep(m);
-            let s = cell.len();
-            if f.len() != s * d_in {
-                return false;
-            }
-            let (l1, l2) = &self.spatial[m];
-            l1.forward_into(f, s, true, hidden);
-            l2.forward_into(hidden, s, false, g);
-            true
+        // Spatial: every slot's hidden row and its folded contribution, in even chunks of the
+        // slots of all sweeps (sweep-major, slot order), the chunks in parallel.
+        let total: usize = (0..ms).map(|m| slots.sweep(m).1.len()).sum();
+        let mut contrib = self.contrib.take();
+        fit(&mut contrib, total * t);
+        contrib.par_chunks_mut(SLOTS_PER_CHUNK * t).enumerate().for_each(|(ci, dst)| {
+            let (mut g, end) = (ci * SLOTS_PER_CHUNK, ci * SLOTS_PER_CHUNK + dst.len() / t);
+            let mut first = 0; // the sweep's first slot in the global order
+            with_thread_kept(&HIDDEN, |hidden| {
+                for m in 0..ms {
+                    let (f, cell) = slots.sweep(m);
+                    let last = first + cell.len();
+                    if g < last && g < end {
+                        let (lo, hi) = (g - first, end.min(last) - first);
+                        let n = hi - lo;
+                        self.spatial[m].forward_into(&f[lo * d_in..hi * d_in], n, true, hidden);
+                        let o = g - ci * SLOTS_PER_CHUNK;
+                        self.folded[m].forward_to(hidden, n, false, &mut dst[o * t..(o + n) * t]);
+                        g += n;
+                    }
+                    first = last;
+                }
+            });
         });
         mark("radar_module", "spatial_mlps");
-        if !ok {
-            self.sweep_bufs.put(bufs);
-            return None;
+        // Each active cell's slots, sweep-major in slot order: a compressed row index over the
+        // global slot order (two serial passes over the slots' cell rows).
+        let mut by_cell = self.by_cell.take();
+        let (start, list, next) = &mut by_cell;
+        start.clear();
+        start.resize(u + 1, 0);
+        for m in 0..ms {
+            for &a in slots.sweep(m).1 {
+                start[a as usize + 1] += 1;
+            }
         }
+        for i in 0..u {
+            start[i + 1] += start[i];
+        }
+        next.clear();
+        next.extend_from_slice(&start[..u]);
+        list.clear();
+        list.resize(total, 0);
+        let mut g = 0u32;
+        for m in 0..ms {
+            for &a in slots.sweep(m).1 {
+                let p = &mut next[a as usize];
+                list[*p as usize] = g;
+                *p += 1;
+                g += 1;
+            }
+        }
+        mark("radar_module", "cell_sums");
+        // Per chunk of active cells, in parallel: each cell's pre-activation (T1's bias plus its
+        // slots' contributions, in that order), its ReLU, and T2, into the kept output.
         let mut fused = self.fused.take();
-        {
-            self.cat.with_len(u * ms * c, |cat| {
-                // The per-cell sums, sweep by sweep in slot order. (Blocks of cells in parallel,
-                // each scanning every slot for its own, measured no faster: 2026-12-16.)
-                let row = ms * c;
-                cat.fill(0.0);
-                for (m, (_, g)) in bufs.iter().enumerate() {
-                    let (_, cell) = slots.sweep(m);
-                    for (v, &a) in g.chunks_exact(c).zip(cell) {
-                        for (d, v) in cat[a as usize * row + m * c..][..c].iter_mut().zip(v) {
+        fit(&mut fused, u * r);
+        fused.par_chunks_mut(CELLS_PER_CHUNK * r).enumerate().for_each(|(ci, dst)| {
+            let (c0, n) = (ci * CELLS_PER_CHUNK, dst.len() / r);
+            with_thread_kept(&HIDDEN, |pre| {
+                fit(pre, n * t);
+                for (i, row) in pre.chunks_exact_mut(t).enumerate() {
+                    row.copy_from_slice(&self.t1_bias);
+                    for &sl in &list[start[c0 + i] as usize..start[c0 + i + 1] as usize] {
+                        for (d, v) in row.iter_mut().zip(&contrib[sl as usize * t..][..t]) {
                             *d += *v;
                         }
                     }
+                    for v in row.iter_mut() {
+                        *v = v.max(0.0);
+                    }
                 }
-                mark("radar_module", "cell_sums");
-                // Temporal on the active cells, in parallel chunks, into the kept output.
-                super::conv::fit(&mut fused, u * r);
-                fused.par_chunks_mut(CELLS_PER_CHUNK * r).zip(cat.par_chunks(CELLS_PER_CHUNK * row)).for_each(|(dst, chunk)| {
-                    let n = chunk.len() / row;
-                    with_thread_kept(&HIDDEN, |(hidden, o)| {
-                        self.t1.forward_into(chunk, n, true, hidden);
-                        self.t2.forward_into(hidden, n, false, o);
-                        dst.copy_from_slice(&o[..n * r]);
-                    })
-                });
+                self.t2.forward_to(pre, n, false, dst);
             });
-        }
-        self.sweep_bufs.put(bufs);
+        });
+        self.by_cell.put(by_cell);
+        self.contrib.put(contrib);
         mark("radar_module", "temporal_mlp");
-        // Scattered as burn does it: background + (fused − background).
-        for (row, &flat) in fused[..u * r].chunks_exact(r).zip(cells) {
-            let dst = &mut out.data[flat as usize * r..][..r];
-            for ((d, f), b) in dst.iter_mut().zip(row).zip(&self.background) {
-                *d += *f - *b;
-            }
+        for (row, &flat) in fused.chunks_exact(r).zip(cells) {
+            out.data[flat as usize * r..][..r].copy_from_slice(row);
         }
         self.fused.put(fused);
         mark("radar_module", "scatter");
@@ -164,7 +232,6 @@ impl NativeRadar {
         self.pool.give_act(out);
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -172,7 +239,7 @@ mod tests {
     use burn::prelude::*;
 
     /// Random slots over a 9 × 11 grid, three sweeps (one of them empty), several slots per cell
-    /// in some cells: the module equals burn's within 1e-5 everywhere, background cells included;
+    /// in some cells, and a frame of more slots than one chunk of the products: the module equals burn's within 1e-5 everywhere, background cells included;
     /// no slots at all gives the background alone.
     #[test]
     fn radar_module_equals_burns() {
@@ -186,7 +253,8 @@ mod tests {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (state >> 33) as usize
         };
-        for slots_per_sweep in [[40, 0, 17], [0, 0, 0]] {
+        // The second case spans several chunks of the slot products, one of them across two sweeps.
+        for slots_per_sweep in [[40, 0, 17], [700, 390, 9], [0, 0, 0]] {
             let mut slots = RadarSlots::new(1, 3, h, w);
             for (m, &n) in slots_per_sweep.iter().enumerate() {
                 for _ in 0..n {
