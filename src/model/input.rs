@@ -42,7 +42,7 @@ pub struct RadarBatch {
 }
 
 /// Host-side builder of a [`RadarBatch`].
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct RadarSlots {
     batch: usize,
     height: usize,
@@ -57,6 +57,21 @@ impl RadarSlots {
     /// An empty batch of `batch` frames, `sweeps` sweeps, radar grid `height × width`.
     pub fn new(batch: usize, sweeps: usize, height: usize, width: usize) -> Self {
         RadarSlots { batch, height, width, active_of: vec![-1; batch * height * width], cells: Vec::new(), feats: vec![Vec::new(); sweeps], cell: vec![Vec::new(); sweeps] }
+    }
+
+    /// Empties `self` into an empty batch of `batch` frames, `sweeps` sweeps, radar grid
+    /// `height × width`, as [`Self::new`] makes it, keeping the buffers' capacity: a builder
+    /// kept across frames writes each frame's slots into memory it has already touched (fresh
+    /// blocks of a few hundred kB each frame were most of the gathering's time, in page faults).
+    pub fn reset(&mut self, batch: usize, sweeps: usize, height: usize, width: usize) {
+        (self.batch, self.height, self.width) = (batch, height, width);
+        self.active_of.clear();
+        self.active_of.resize(batch * height * width, -1);
+        self.cells.clear();
+        self.feats.resize_with(sweeps, Vec::new);
+        self.cell.resize_with(sweeps, Vec::new);
+        self.feats.iter_mut().for_each(Vec::clear);
+        self.cell.iter_mut().for_each(Vec::clear);
     }
 
     /// Makes room for `slots` more slots of sweep `sweep` at once, rounded up to a size class
@@ -171,24 +186,34 @@ pub fn radar_batch(inputs: &[&BevInputs], device: &Device) -> Option<RadarBatch>
 /// (`None` when the inputs carry no radar index). The native CPU path's radar module reads them
 /// in place.
 pub fn radar_slots(inputs: &[&BevInputs]) -> Option<RadarSlots> {
+    let mut slots = RadarSlots::default();
+    radar_slots_into(inputs, &mut slots).then_some(slots)
+}
+
+/// [`radar_slots`] into `slots` (reset first, its buffers reused); `false`, and `slots` left
+/// as it was, when the inputs carry no radar index.
+pub fn radar_slots_into(inputs: &[&BevInputs], slots: &mut RadarSlots) -> bool {
     let b = inputs.len();
     let idx = &inputs[0].radar.index.shape; // [M, Hr, Wr, K]
     (idx.len() == 4 && idx[0] > 0).then(|| {
         let [ms, hr, wr, k] = [idx[0], idx[1], idx[2], idx[3]];
-        let mut slots = RadarSlots::new(b, ms, hr, wr);
+        slots.reset(b, ms, hr, wr);
         let per_sweep = (hr * wr * k).max(1);
         for (bi, i) in inputs.iter().enumerate() {
             // Sweep by sweep: its slots counted (room made once), then pushed.
-            for (m, sweep) in i.radar.index.data.chunks(per_sweep).enumerate() {
+            // Each slot's cell from its position in the sweep (no division for one neighbour
+            // per cell, the compact preset's).
+            let feats = &i.radar.features.data;
+            for (m, (sweep, sweep_feats)) in i.radar.index.data.chunks(per_sweep).zip(feats.chunks(per_sweep * RADAR_FEATURE_DIM)).enumerate() {
                 slots.reserve(m, sweep.iter().filter(|&&j| j >= 0).count());
                 for (q, &j) in sweep.iter().enumerate() {
                     if j >= 0 {
-                        let slot = m * per_sweep + q;
-                        slots.push_flat(bi, slot, k, &i.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
+                        let cell = if k == 1 { q } else { q / k };
+                        slots.push(bi, m, cell, &sweep_feats[q * RADAR_FEATURE_DIM..(q + 1) * RADAR_FEATURE_DIM]);
                     }
                 }
             }
         }
-        slots
     })
+    .is_some()
 }

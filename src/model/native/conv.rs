@@ -132,24 +132,6 @@ pub fn with_thread_kept<T: Default, R>(key: &'static std::thread::LocalKey<std::
     r
 }
 
-/// One buffer that only grows, for a size that changes from frame to frame (the radar module's
-/// per-cell sums follow the number of associated cells): after the largest frame so far, no
-/// frame allocates.
-#[derive(Debug, Default, Clone)]
-pub struct Scratch(Kept<Vec<f32>>);
-
-impl Scratch {
-    /// `f` on `len` floats of unspecified value (whatever the buffer held; `f` writes before it
-    /// reads), so that a caller can clear it in parallel.
-    pub fn with_len<R>(&self, len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
-        let mut v = self.0.take();
-        fit(&mut v, len);
-        let r = f(&mut v[..]);
-        self.0.put(v);
-        r
-    }
-}
-
 /// Resizes `v` to `len` (new elements zero) with a capacity that only grows, to the next power
 /// of two: a buffer kept across frames whose sizes vary settles after a few growths instead of
 /// being freed and allocated again at every new size (which fragments a long-running heap).
@@ -747,13 +729,15 @@ mod tests {
         assert_eq!(pool.kept(), POOL_BUFFERS);
         assert_eq!(pool.take(1).len(), 1);
         assert_eq!(pool.kept(), POOL_BUFFERS, "the oldest (size 1) went: the 1-float buffer was new");
-        // A scratch buffer keeps what the last call left, and grows to the next power of two.
-        let s = Scratch::default();
-        s.with_len(4, |v| v.copy_from_slice(&[1.0, 2.0, 3.0, 4.0]));
-        assert_eq!(s.with_len(3, |v| v.to_vec()), vec![1.0, 2.0, 3.0]);
-        let (len, ptr) = s.with_len(6, |v| (v.len(), v.as_ptr()));
-        assert_eq!(len, 6);
-        assert_eq!(s.with_len(8, |v| v.as_ptr()), ptr, "grown to 8 for 6 floats: no new buffer for 8");
+        // A kept buffer grows to the next power of two and stays for smaller sizes.
+        let mut v = vec![1.0f32; 2];
+        fit(&mut v, 6);
+        let ptr = v.as_ptr();
+        assert_eq!((v.len(), v.capacity()), (6, 8));
+        fit(&mut v, 8);
+        assert_eq!((v.len(), v.as_ptr()), (8, ptr), "grown to 8 for 6 floats: no new buffer for 8");
+        fit(&mut v, 3);
+        assert_eq!((v.len(), v.as_ptr()), (3, ptr));
     }
 
     #[test]

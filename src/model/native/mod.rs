@@ -141,6 +141,8 @@ pub struct NativeDense {
     header: NativeHeader,
     /// Activation buffers reused from one forward to the next.
     pool: Pool,
+    /// The radar slots' builder, reused from one forward to the next.
+    slots: conv::Kept<crate::model::input::RadarSlots>,
 }
 
 /// The dense network's outputs, channels-last.
@@ -215,6 +217,7 @@ impl NativeDense {
             radar_channels,
             header,
             pool: Pool::default(),
+            slots: Default::default(),
         })
     }
 
@@ -263,13 +266,17 @@ impl NativeDense {
     /// gathering and module, then [`Self::forward_marked`]'s steps), for per-layer timing
     /// (`tools/examples/forward_layers.rs --engine native`); the same computation.
     pub fn forward_bev_marked(&self, inputs: &BevInputs, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
-        let slots = crate::model::input::radar_slots(&[inputs]);
-        if self.radar.is_some() {
-            mark("radar_module", "slots");
-        }
-        let radar = match (&self.radar, slots) {
-            (Some(module), Some(slots)) => module.forward_marked(&slots, mark),
-            _ => None,
+        let radar = match &self.radar {
+            Some(module) => {
+                // Into the builder kept from the last frame (its buffers already touched).
+                let mut slots = self.slots.take();
+                let some = crate::model::input::radar_slots_into(&[inputs], &mut slots);
+                mark("radar_module", "slots");
+                let out = if some { module.forward_marked(&slots, mark) } else { None };
+                self.slots.put(slots);
+                out
+            }
+            None => None,
         };
         let (l, m) = (&inputs.lidar, &inputs.map);
         let out = self.forward_marked(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref(), mark);
