@@ -26,6 +26,7 @@ use clap::Parser;
 use liranet::Pipeline;
 use liranet::config::DeviceKind;
 use liranet::model::network::LiRaNetConfig;
+use liranet::model::roi::{GridExtent, Roi};
 use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
 use serde_json::json;
 
@@ -56,7 +57,8 @@ struct Args {
     /// The dense forward's engine: `burn` (`LiRaNet::forward_profiled`, burn-flex) or `native`
     /// (`NativeDense::forward_bev_marked`, the runtime's CPU default: the radar slots' gathering
     /// and module, the layout conversion, every layer, then the detection map back to
-    /// channels-first as `Pipeline::run` reads it).
+    /// channels-first as `Pipeline::run` reads it, and the rest of the run's network stage: the
+    /// boxes decoded and the trajectory header on their ROIs).
     #[arg(long, default_value = "burn", value_parser = ["burn", "native"])]
     engine: String,
 }
@@ -186,6 +188,10 @@ fn main() {
     };
     assert!(identical, "the profiled forward differs from the plain one");
 
+    // The decoding and the header's grid as `Pipeline::run` has them.
+    let res = 2.0 * cfg.lidar.resolution_m;
+    let dcfg = pipeline.decode_config();
+    let rois_seen = std::cell::Cell::new(0usize);
     // One run: (layer, op, ms) in order, plus the total.
     let run = || {
         let mut marks: Vec<(&'static str, &'static str, Instant)> = Vec::with_capacity(96);
@@ -195,7 +201,17 @@ fn main() {
                 let out = n.forward_bev_marked(&inputs, &mut |l, o| marks.push((l, o, Instant::now())));
                 let det = out.det.to_chw();
                 marks.push(("det_out", "readback", Instant::now()));
-                std::hint::black_box(det);
+                // Then the rest of `Pipeline::run`'s network stage: the boxes decoded at the
+                // pipeline's threshold and the trajectory header on their ROIs.
+                let (h, w) = (out.det.h, out.det.w);
+                let extent = GridExtent { x_min: cfg.lidar.x_min, x_max: cfg.lidar.x_min + w as f64 * res, y_min: cfg.lidar.y_min, y_max: cfg.lidar.y_min + h as f64 * res };
+                let boxes = liranet::decode::decode_boxes(&det, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
+                marks.push(("decode", "boxes", Instant::now()));
+                let rois: Vec<Roi> = boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect();
+                let traj = n.header().forward(&out.features, extent, &rois);
+                marks.push(("header", "forward", Instant::now()));
+                rois_seen.set(rois.len());
+                std::hint::black_box((det, traj));
                 n.recycle(out);
             }
             None => {
@@ -248,6 +264,10 @@ fn main() {
         load.split_whitespace().take(3).collect::<Vec<_>>().join(" "),
         args.engine
     );
+    if native.is_some() {
+        println!();
+        println!("Native engine: then the boxes decoded at the pipeline's score threshold and the trajectory header on their {} ROIs, as `Pipeline::run`'s network stage does (rows `decode` and `header`).", rois_seen.get());
+    }
     println!();
     println!("| layer | op | median ms | mean ms | share | MFLOP | GFLOP/s | {} conv path |", args.engine);
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |");
