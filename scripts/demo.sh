@@ -7,8 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # --all-targets: the same feature resolution as the tests, so the two share one build.
 cargo build --release --workspace --all-targets
-mkdir -p build
-cc -std=c99 -O2 -Iinclude examples_c/demo.c -Ltarget/release -lliranet -Wl,-rpath,"$PWD/target/release" -lm -o build/demo_c
+mkdir -p build/lib
+# The library's SONAME is versioned (libliranet.so.<major>, build.rs) and cargo writes only
+# libliranet.so: the links the installed package has (cmake/) are made here for the demo.
+major=$(sed -n 's/^version = "\([0-9]*\)\..*/\1/p' Cargo.toml | head -n 1)
+ln -sf "$PWD/target/release/libliranet.so" "build/lib/libliranet.so.$major"
+ln -sf "$PWD/target/release/libliranet.so" build/lib/libliranet.so
+cc -std=c99 -O2 -Iinclude examples_c/demo.c -Lbuild/lib -lliranet -Wl,-rpath,"$PWD/build/lib" -lm -o build/demo_c
 MODEL=models/liranet-compact.safetensors
 # Seed 77 is neither a training (1000–1007) nor an evaluation (5000–5003) seed.
 ./target/release/liranet simulate --seed "${SEED:-77}" --seconds 10 --out build/demo_scene --stats

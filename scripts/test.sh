@@ -85,4 +85,8 @@ PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" cc -std=c99 examples_c/demo.c -o "$BUILD
   $(PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" pkg-config --cflags --libs liranet) -lm -Wl,-rpath,"$PREFIX/lib"
 "$BUILD/examples/demo_pkgconfig" > /dev/null
 
+phase "the README's main job, as a newcomer types it: scripts/demo.sh"
+bash scripts/demo.sh > "$BUILD/demo.out"
+grep -q "vehicles per run" "$BUILD/demo.out" && test -s build/demo_frame.png && tail -n 3 "$BUILD/demo.out"
+
 echo "all tests passed in ${SECONDS} s"
