@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use burn::nn::PaddingConfig2d;
 use burn::nn::conv::Conv2d;
 
-use super::gemm::{gemm, gemm_add};
+use super::gemm::{gemm, gemm_add, Panel};
 
 /// Target size of one thread's im2col tile, floats (≈ 512 KiB: it stays in L2 between being
 /// written and being packed by the gemm).
@@ -299,7 +299,7 @@ pub struct ConvLayer {
     pub stride: usize,
     /// Zero padding (all sides).
     pub pad: usize,
-    w: Vec<f32>,
+    w: Panel,
     bias: Vec<f32>,
 }
 
@@ -332,7 +332,7 @@ impl ConvLayer {
             Some(b) => super::floats(b.val())?,
             None => vec![0.0; cout],
         };
-        Some(ConvLayer { cin, cout, k, stride: conv.stride[0], pad, w, bias })
+        Some(ConvLayer { cin, cout, k, stride: conv.stride[0], pad, w: Panel::new(&w, k * k * cin, cout), bias })
     }
 
     /// Output size for an `[h, w]` input.
@@ -401,7 +401,7 @@ impl ConvLayer {
                 let pixels = c.len() / ldc;
                 let p0 = t * rows * ow;
                 let a = &x.data[p0 * x.stride + x.off..];
-                gemm(pixels, kk, n, a, x.stride, &self.w, &mut c[off..], ldc);
+                gemm(pixels, a, x.stride, &self.w, 0, kk, &mut c[off..], ldc);
                 post(c, pixels);
             });
             return;
@@ -416,7 +416,7 @@ impl ConvLayer {
                 }
                 let col = &mut col[..pixels * kk];
                 self.im2col(x, y0, pixels / ow, ow, col);
-                gemm(pixels, kk, n, col, kk, &self.w, &mut c[off..], ldc);
+                gemm(pixels, col, kk, &self.w, 0, kk, &mut c[off..], ldc);
             });
             post(c, pixels);
         });
@@ -455,11 +455,10 @@ impl ConvLayer {
                 let out = &mut out[..r * wp * n];
                 for ky in 0..3 {
                     let a = &slab[ky * wp * cin..];
-                    let wk = &self.w[ky * kr * n..(ky + 1) * kr * n];
                     if ky == 0 {
-                        gemm(m, kr, n, a, cin, wk, out, n);
+                        gemm(m, a, cin, &self.w, ky * kr, kr, out, n);
                     } else {
-                        gemm_add(m, kr, n, a, cin, wk, out, n);
+                        gemm_add(m, a, cin, &self.w, ky * kr, kr, out, n);
                     }
                 }
                 write_tile(out, wp * n, c, w * ldc, ldc, off, bias, relu);
@@ -516,11 +515,10 @@ impl ConvLayer {
                         _ => 1,
                     };
                     let a = &slab[first * row_len..];
-                    let wk = &self.w[ky * kr * n..(ky + 1) * kr * n];
                     if ky == 0 {
-                        gemm(m, kr, n, a, 2 * cin, wk, out, n);
+                        gemm(m, a, 2 * cin, &self.w, ky * kr, kr, out, n);
                     } else {
-                        gemm_add(m, kr, n, a, 2 * cin, wk, out, n);
+                        gemm_add(m, a, 2 * cin, &self.w, ky * kr, kr, out, n);
                     }
                 }
                 write_tile(out, pq * n, c, ow * ldc, ldc, off, bias, relu);

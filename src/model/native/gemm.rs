@@ -1,94 +1,185 @@
-//! Row-major single-precision matrix products on strided slices, through nalgebra's strided
-//! matrix views (nalgebra hands views of dynamic size to `matrixmultiply`'s packed, runtime
-//! dispatched AVX2/FMA kernels), so this crate needs no `unsafe` of its own.
+//! Row-major single-precision matrix products for the native path: `C (+)= A · B` with `B` a
+//! [`Panel`] (the layer's weights, laid out once at load) and `A` read where it lies — the
+//! convolutions' sliding windows over their input slabs, a linear layer's rows — without the
+//! packing copy a general gemm makes of both operands on every call (it was 18 % of the native
+//! forward's samples under `perf`, 2026-12-17, against 29 % in the multiply kernel itself).
 //!
-//! Row-major `C[m×n] = A[m×k] · B[k×n]` is the column-major `Cᵀ = Bᵀ · Aᵀ`: the same memory read
-//! with the strides swapped.
+//! The kernel keeps a block of `MR` rows of `C` × `NV` SIMD vectors of columns in registers and
+//! walks `k` once: per step one load of `NV` vectors of `B`'s row, one broadcast of each of the
+//! `MR` rows' `A` element, `MR·NV` fused multiply-adds. `B`'s rows are padded with zeros to a
+//! multiple of 16 floats, so that the last vector of a row is always a whole one. SIMD through
+//! `pulp` (runtime dispatch: AVX-512, else AVX2 + FMA, else scalar), safe code only.
 
-use nalgebra::{DMatrixView, DMatrixViewMut, Dyn, U1};
+use pulp::{Simd, WithSimd};
 
-/// `c[i·ldc + j] = Σ_p a[i·lda + p] · b[p·n + j]` for `i < m`, `j < n`, `p < k`: `a` row-major with
-/// row stride `lda` (rows may overlap: `lda < k` reads a sliding window), `b` row-major `k × n`
-/// (contiguous), `c` row-major with row stride `ldc ≥ n`. Elements of `c` outside the `m × n`
-/// block (the rest of each row) are left as they are; `c` is not read. Single-threaded: callers
-/// split the rows across threads.
-pub(crate) fn gemm(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &mut [f32], ldc: usize) {
-    product(m, k, n, a, lda, b, c, ldc, false);
+/// Floats `B`'s rows are padded to a multiple of (the widest SIMD vector's lanes).
+const PAD: usize = 16;
+
+/// A row-major `k × n` right-hand side, each row padded with zeros to `ld` (a multiple of 16)
+/// floats.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Panel {
+    /// Rows.
+    pub(crate) k: usize,
+    /// Columns.
+    pub(crate) n: usize,
+    ld: usize,
+    data: Vec<f32>,
 }
 
-/// [`gemm`] added to what `c` holds: `c[i·ldc + j] += Σ_p a[i·lda + p] · b[p·n + j]`.
-pub(crate) fn gemm_add(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &mut [f32], ldc: usize) {
-    product(m, k, n, a, lda, b, c, ldc, true);
+impl Panel {
+    /// From row-major `b` (`k × n`, contiguous).
+    pub(crate) fn new(b: &[f32], k: usize, n: usize) -> Panel {
+        assert_eq!(b.len(), k * n, "panel: {} floats for {k} × {n}", b.len());
+        let ld = n.next_multiple_of(PAD).max(PAD);
+        let mut data = vec![0.0; k * ld];
+        if n > 0 {
+            for (dst, src) in data.chunks_exact_mut(ld).zip(b.chunks_exact(n)) {
+                dst[..n].copy_from_slice(src);
+            }
+        }
+        Panel { k, n, ld, data }
+    }
 }
 
-thread_local! {
-    /// Each thread's padded `b` and temporary `c` of the few-column products.
-    static PADDED: std::cell::RefCell<(Vec<f32>, Vec<f32>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+/// `c[i·ldc + j] = Σ_p a[i·lda + p] · b[p0 + p, j]` for `i < m`, `j < b.n`, `p < k`: rows `p0 ..
+/// p0 + k` of `b`; `a` row-major with row stride `lda` (rows may overlap: `lda < k` reads a
+/// sliding window); `c` row-major with row stride `ldc ≥ n`. Elements of `c` outside the `m × n`
+/// block are left as they are; `c` is not read. Single-threaded: callers split the rows across
+/// threads.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gemm(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize) {
+    product(m, a, lda, b, p0, k, c, ldc, false);
+}
+
+/// [`gemm`] added to what `c` holds.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gemm_add(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize) {
+    product(m, a, lda, b, p0, k, c, ldc, true);
 }
 
 #[allow(clippy::too_many_arguments)]
-fn product(m: usize, k: usize, n: usize, a: &[f32], lda: usize, b: &[f32], c: &mut [f32], ldc: usize, add: bool) {
+fn product(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize, add: bool) {
+    let n = b.n;
     if m == 0 || n == 0 {
         return;
     }
-    assert!(lda >= 1 && ldc >= n, "gemm: strides {lda}, {ldc} (k = {k}, n = {n})");
-    assert!(a.len() >= (m - 1) * lda + k && b.len() >= k * n && c.len() >= (m - 1) * ldc + n, "gemm: buffers too small");
+    assert!(p0 + k <= b.k, "gemm: rows {p0}..{} of a {}-row panel", p0 + k, b.k);
+    assert!(ldc >= n && c.len() >= (m - 1) * ldc + n, "gemm: output of {} floats, row stride {ldc}, for {m} × {n}", c.len());
     if k == 0 {
         if !add {
-            for i in 0..m {
-                c[i * ldc..i * ldc + n].fill(0.0);
-            }
+            c.chunks_mut(ldc).take(m).for_each(|row| row[..n].fill(0.0));
         }
         return;
     }
-    if m <= 5 || n <= 5 || k <= 5 {
-        // Below nalgebra's threshold for handing the product to matrixmultiply (any side ≤ 5) its
-        // generic column loops would run, slowly for many rows (the radar module's last layer:
-        // thousands of cells × 4 channels).
-        if n <= 5 && m > 5 && k > 5 {
-            // Many rows, few columns (the radar convolutions' and the radar module's 4 outputs):
-            // `b` padded with zero columns to 8 so that matrixmultiply takes it, into a
-            // temporary from which the `n` real columns are copied or added.
-            const NP: usize = 8;
-            // In buffers the thread keeps between calls (their sizes vary with the row count).
-            return super::conv::with_thread_kept(&PADDED, |(bp, t)| {
-                super::conv::fit(bp, k * NP);
-                bp.fill(0.0);
-                for (dst, src) in bp.chunks_exact_mut(NP).zip(b.chunks_exact(n)) {
-                    dst[..n].copy_from_slice(src);
-                }
-                super::conv::fit(t, m * NP);
-                product(m, k, NP, a, lda, bp, t, NP, false);
-                for (i, row) in t.chunks_exact(NP).enumerate() {
-                    let crow = &mut c[i * ldc..i * ldc + n];
-                    if add {
-                        crow.iter_mut().zip(row).for_each(|(d, v)| *d += *v);
-                    } else {
-                        crow.copy_from_slice(&row[..n]);
-                    }
-                }
-            });
-        }
-        // Otherwise a few rows or a short inner dimension: rows of `c` accumulated from rows of
-        // `b`.
-        for i in 0..m {
-            let crow = &mut c[i * ldc..i * ldc + n];
-            if !add {
-                crow.fill(0.0);
+    assert!(lda >= 1 && a.len() >= (m - 1) * lda + k, "gemm: input of {} floats, row stride {lda}, for {m} × {k}", a.len());
+    let b = &b.data[p0 * b.ld..(p0 + k) * b.ld];
+    let ldb = b.len() / k;
+    pulp::Arch::new().dispatch(Product { shape: Shape { m, k, n, a, lda, b, ldb, ldc, add }, c });
+}
+
+struct Product<'a> {
+    shape: Shape<'a>,
+    c: &'a mut [f32],
+}
+
+/// Everything of a product but its output.
+#[derive(Clone, Copy)]
+struct Shape<'a> {
+    m: usize,
+    k: usize,
+    n: usize,
+    a: &'a [f32],
+    lda: usize,
+    b: &'a [f32],
+    ldb: usize,
+    ldc: usize,
+    add: bool,
+}
+
+impl WithSimd for Product<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Product { shape: p, c } = self;
+        let l = S::F32_LANES;
+        let nvec = p.n.div_ceil(l);
+        // Column panels of 2 vectors (3 when exactly 3 are left: 24 columns on AVX2), rows in
+        // blocks as tall as the registers allow (measured on AVX-512: 12 rows × 2 vectors ran
+        // faster than 8 or 14).
+        let mut v0 = 0;
+        while v0 < nvec {
+            let nv = match nvec - v0 {
+                3 => 3,
+                1 => 1,
+                _ => 2,
+            };
+            let j0 = v0 * l;
+            let cols = (p.n - j0).min(nv * l);
+            match (nv, l >= 16) {
+                (1, true) => rows::<S, 12, 1>(simd, p, c, j0, cols),
+                (2, true) => rows::<S, 12, 2>(simd, p, c, j0, cols),
+                (3, true) => rows::<S, 8, 3>(simd, p, c, j0, cols),
+                (1, false) => rows::<S, 8, 1>(simd, p, c, j0, cols),
+                (2, false) => rows::<S, 6, 2>(simd, p, c, j0, cols),
+                _ => rows::<S, 4, 3>(simd, p, c, j0, cols),
             }
-            for (p, &av) in a[i * lda..i * lda + k].iter().enumerate() {
-                for (cv, bv) in crow.iter_mut().zip(&b[p * n..(p + 1) * n]) {
-                    *cv += av * *bv;
-                }
-            }
+            v0 += nv;
         }
-        return;
     }
-    let at = DMatrixView::<f32, U1, Dyn>::from_slice_with_strides_generic(a, Dyn(k), Dyn(m), U1, Dyn(lda));
-    let bt = DMatrixView::<f32, U1, Dyn>::from_slice_with_strides_generic(b, Dyn(n), Dyn(k), U1, Dyn(n));
-    let mut ct = DMatrixViewMut::<f32, U1, Dyn>::from_slice_with_strides_generic(c, Dyn(n), Dyn(m), U1, Dyn(ldc));
-    // beta = 0: `c` is never read (nalgebra's and matrixmultiply's contract).
-    ct.gemm(1.0, &bt, &at, if add { 1.0 } else { 0.0 });
+}
+
+/// All rows of `C`'s column panel `j0 .. j0 + cols` (at most `NV` vectors wide).
+#[inline(always)]
+fn rows<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], j0: usize, cols: usize) {
+    let mut i0 = 0;
+    while i0 + MR <= p.m {
+        block::<S, MR, NV>(simd, p, c, i0, j0, cols);
+        i0 += MR;
+    }
+    while i0 < p.m {
+        block::<S, 1, NV>(simd, p, c, i0, j0, cols);
+        i0 += 1;
+    }
+}
+
+/// Rows `i0 .. i0 + MR` of `C`'s column panel `j0 .. j0 + cols`.
+#[inline(always)]
+fn block<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], i0: usize, j0: usize, cols: usize) {
+    let l = S::F32_LANES;
+    let k = p.k;
+    let arows: [&[f32]; MR] = core::array::from_fn(|r| &p.a[(i0 + r) * p.lda..(i0 + r) * p.lda + k]);
+    let mut acc = [[simd.splat_f32s(0.0); NV]; MR];
+    let b = &p.b[j0..];
+    for q in 0..k {
+        let (bv, _) = S::as_simd_f32s(&b[q * p.ldb..q * p.ldb + NV * l]);
+        let bv: [S::f32s; NV] = core::array::from_fn(|v| bv[v]);
+        for r in 0..MR {
+            let x = simd.splat_f32s(arows[r][q]);
+            for v in 0..NV {
+                acc[r][v] = simd.mul_add_f32s(x, bv[v], acc[r][v]);
+            }
+        }
+    }
+    for (r, acc) in acc.iter().enumerate() {
+        let at = (i0 + r) * p.ldc + j0;
+        let crow = &mut c[at..at + cols];
+        for (v, &val) in acc.iter().enumerate() {
+            let lo = v * l;
+            if lo >= cols {
+                break;
+            }
+            let dst = &mut crow[lo..(lo + l).min(cols)];
+            if dst.len() == l {
+                let (h, _) = S::as_mut_simd_f32s(dst);
+                h[0] = if p.add { simd.add_f32s(val, h[0]) } else { val };
+            } else {
+                let val = if p.add { simd.add_f32s(val, simd.partial_load_f32s(dst)) } else { val };
+                simd.partial_store_f32s(dst, val);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -114,7 +205,7 @@ mod tests {
             let b: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
             let before: Vec<f32> = (0..m * n).map(|i| (i % 13) as f32 - 6.0).collect();
             let mut c = before.clone();
-            gemm_add(m, k, n, &a, lda, &b, &mut c, n);
+            gemm_add(m, &a, lda, &Panel::new(&b, k, n), 0, k, &mut c, n);
             let want = naive(m, k, n, &a, lda, &b);
             for i in 0..m * n {
                 let w = want[i] + before[i] as f64;
@@ -127,11 +218,11 @@ mod tests {
     /// strides larger than the rows; the padding of `c` is untouched.
     #[test]
     fn matches_the_triple_loop_with_strides() {
-        for &(m, k, n, lda, ldc) in &[(37, 29, 11, 31, 16), (300, 270, 32, 270, 32), (4, 3, 2, 5, 7), (64, 9, 24, 12, 72), (1, 1, 1, 1, 1), (500, 6, 4, 6, 9), (700, 40, 4, 40, 4), (3, 200, 30, 200, 30)] {
+        for &(m, k, n, lda, ldc) in &[(37, 29, 11, 31, 16), (300, 270, 32, 270, 32), (29, 33, 24, 33, 24), (26, 17, 48, 20, 50), (13, 8, 64, 8, 64), (25, 12, 17, 12, 17), (4, 3, 2, 5, 7), (64, 9, 24, 12, 72), (1, 1, 1, 1, 1), (500, 6, 4, 6, 9), (700, 40, 4, 40, 4), (3, 200, 30, 200, 30)] {
             let a: Vec<f32> = (0..(m - 1) * lda + k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
             let b: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
             let mut c = vec![f32::NAN; (m - 1) * ldc + n + 3];
-            gemm(m, k, n, &a, lda, &b, &mut c, ldc);
+            gemm(m, &a, lda, &Panel::new(&b, k, n), 0, k, &mut c, ldc);
             let want = naive(m, k, n, &a, lda, &b);
             for i in 0..m {
                 for j in 0..n {
@@ -143,6 +234,27 @@ mod tests {
                         assert!(c[i * ldc + j].is_nan(), "padding written at [{i},{j}]");
                     }
                 }
+            }
+        }
+    }
+
+    /// Rows `p0 .. p0 + k` of a taller panel (the convolutions' kernel rows): the same as a panel
+    /// of those rows alone, and as the triple loop.
+    #[test]
+    fn takes_a_band_of_the_panels_rows() {
+        let (m, kt, n) = (31, 27, 40);
+        let b: Vec<f32> = (0..kt * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+        let whole = Panel::new(&b, kt, n);
+        for (p0, k) in [(0, 9), (9, 9), (18, 9), (5, 1)] {
+            let a: Vec<f32> = (0..m * k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
+            let band = Panel::new(&b[p0 * n..(p0 + k) * n], k, n);
+            let (mut c1, mut c2) = (vec![0.0; m * n], vec![0.0; m * n]);
+            gemm(m, &a, k, &whole, p0, k, &mut c1, n);
+            gemm(m, &a, k, &band, 0, k, &mut c2, n);
+            assert_eq!(c1, c2, "band {p0}+{k}");
+            let want = naive(m, k, n, &a, k, &b[p0 * n..(p0 + k) * n]);
+            for (g, w) in c1.iter().zip(&want) {
+                assert!((*g as f64 - w).abs() <= 1e-5 * (1.0 + w.abs()) * (k as f64).sqrt(), "band {p0}+{k}: {g} vs {w}");
             }
         }
     }

@@ -7,7 +7,7 @@
 use rayon::prelude::*;
 
 use super::conv::{with_thread_kept, Act, ConvLayer, View};
-use super::gemm::gemm;
+use super::gemm::{gemm, Panel};
 use crate::model::roi::{GridExtent, Roi};
 
 thread_local! {
@@ -22,6 +22,8 @@ pub(crate) struct Dense {
     pub(crate) b: Vec<f32>,
     pub(crate) d_in: usize,
     pub(crate) d_out: usize,
+    /// `w` laid out for the gemm.
+    panel: Panel,
 }
 
 impl Dense {
@@ -32,7 +34,14 @@ impl Dense {
             Some(b) => super::floats(b.val())?,
             None => vec![0.0; d_out],
         };
-        Some(Dense { w: super::floats(l.weight.val())?, b, d_in, d_out })
+        Some(Dense::new(super::floats(l.weight.val())?, b, d_in, d_out))
+    }
+
+    /// From its weights `w` (row-major `[d_in, d_out]`) and bias `b` (`[d_out]`).
+    pub(crate) fn new(w: Vec<f32>, b: Vec<f32>, d_in: usize, d_out: usize) -> Dense {
+        assert_eq!((w.len(), b.len()), (d_in * d_out, d_out), "linear {d_in} → {d_out}: weights of {}, bias of {}", w.len(), b.len());
+        let panel = Panel::new(&w, d_in, d_out);
+        Dense { w, b, d_in, d_out, panel }
     }
 
     /// `x` `[n, d_in]` → `[n, d_out]`, ReLU applied when `relu`.
@@ -52,7 +61,7 @@ impl Dense {
     /// [`Dense::forward`] into the slice `y`, exactly `[n, d_out]`.
     pub(crate) fn forward_to(&self, x: &[f32], n: usize, relu: bool, y: &mut [f32]) {
         assert_eq!(y.len(), n * self.d_out, "linear: output of {} for {n} × {}", y.len(), self.d_out);
-        gemm(n, self.d_in, self.d_out, x, self.d_in, &self.w, y, self.d_out);
+        gemm(n, x, self.d_in, &self.panel, 0, self.d_in, y, self.d_out);
         for row in y.chunks_exact_mut(self.d_out) {
             for (v, b) in row.iter_mut().zip(&self.b) {
                 let x = *v + *b;

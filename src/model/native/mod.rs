@@ -194,7 +194,7 @@ impl NativeDense {
             if fc.d_in != h2 * w2 * c2.cout {
                 return None;
             }
-            fc.w = NativeHeader::permute_fc_rows(&fc.w, fc.d_out, c2.cout, h2, w2);
+            fc = header::Dense::new(NativeHeader::permute_fc_rows(&fc.w, fc.d_out, c2.cout, h2, w2), fc.b, fc.d_in, fc.d_out);
             let anchors = match hp.anchors {
                 Some(a) => Some(floats(a)?),
                 None => None,

@@ -75,7 +75,7 @@ fn fold(l2: &Dense, t1_block: &[f32], t: usize) -> Dense {
         }
     }
     let b = (0..t).map(|j| (0..c).map(|p| l2.b[p] as f64 * t1_block[p * t + j] as f64).sum::<f64>() as f32).collect();
-    Dense { w, b, d_in: h, d_out: t }
+    Dense::new(w, b, h, t)
 }
 
 impl NativeRadar {
