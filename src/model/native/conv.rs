@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use burn::nn::PaddingConfig2d;
 use burn::nn::conv::Conv2d;
 
-use super::gemm::{gemm, gemm_add, Panel};
+use super::gemm::{product, Epilogue, Lhs, Out, Panel};
 
 /// Target size of one thread's im2col tile, floats (≈ 512 KiB: it stays in L2 between being
 /// written and being packed by the gemm).
@@ -299,8 +299,8 @@ pub struct ConvLayer {
     pub stride: usize,
     /// Zero padding (all sides).
     pub pad: usize,
+    /// The weights and the bias, laid out for the gemm.
     w: Panel,
-    bias: Vec<f32>,
 }
 
 impl ConvLayer {
@@ -332,7 +332,7 @@ impl ConvLayer {
             Some(b) => super::floats(b.val())?,
             None => vec![0.0; cout],
         };
-        Some(ConvLayer { cin, cout, k, stride: conv.stride[0], pad, w: Panel::new(&w, k * k * cin, cout), bias })
+        Some(ConvLayer { cin, cout, k, stride: conv.stride[0], pad, w: Panel::new(&w, k * k * cin, cout).with_bias(&bias) })
     }
 
     /// Output size for an `[h, w]` input.
@@ -372,24 +372,8 @@ impl ConvLayer {
         let by_cache = (TILE_FLOATS / (ow * kk.max(1))).max(1);
         let by_threads = oh.div_ceil(threads).max(1);
         let rows = by_cache.min(by_threads);
-        let n = self.cout;
         let dst = &mut dst[..m * ldc];
-        let bias = &self.bias[..n];
-        let post = |c: &mut [f32], pixels: usize| {
-            for px in c.chunks_exact_mut(ldc).take(pixels) {
-                let row = &mut px[off..off + n];
-                if relu {
-                    for (v, b) in row.iter_mut().zip(bias) {
-                        let x = *v + *b;
-                        *v = if x > 0.0 { x } else { 0.0 };
-                    }
-                } else {
-                    for (v, b) in row.iter_mut().zip(bias) {
-                        *v += *b;
-                    }
-                }
-            }
-        };
+        let epilogue = Epilogue::Bias { relu };
         if self.k == 3 && self.stride == 1 && self.pad == 1 && ow >= 4 {
             return self.forward_3x3(x, dst, ldc, off, relu);
         }
@@ -401,8 +385,7 @@ impl ConvLayer {
                 let pixels = c.len() / ldc;
                 let p0 = t * rows * ow;
                 let a = &x.data[p0 * x.stride + x.off..];
-                gemm(pixels, a, x.stride, &self.w, 0, kk, &mut c[off..], ldc);
-                post(c, pixels);
+                product(pixels, Lhs { a, lda: x.stride, segments: &[0], k: kk }, &self.w, 0, Out { c, ldc, off, period: pixels, valid: pixels }, epilogue);
             });
             return;
         }
@@ -416,9 +399,8 @@ impl ConvLayer {
                 }
                 let col = &mut col[..pixels * kk];
                 self.im2col(x, y0, pixels / ow, ow, col);
-                gemm(pixels, col, kk, &self.w, 0, kk, &mut c[off..], ldc);
+                product(pixels, Lhs { a: col, lda: kk, segments: &[0], k: kk }, &self.w, 0, Out { c, ldc, off, period: pixels, valid: pixels }, epilogue);
             });
-            post(c, pixels);
         });
     }
 
@@ -426,42 +408,35 @@ impl ConvLayer {
     /// its input rows, zero-padded by one pixel on every side, into a dense slab `[R + 2, w + 2,
     /// cin]`; in that slab the three taps of kernel row `ky` for output pixel `(r, x)` are the
     /// `3·cin` contiguous floats at `((r + ky)·(w + 2) + x)·cin`, so row `p = r·(w + 2) + x` of a
-    /// sliding-window matrix with row stride `cin`. Three accumulating gemms (k = 3·cin, one per
-    /// kernel row) then compute every output pixel of the tile in padded-width order, the two
-    /// pad columns of each row included (computed and dropped), and the post pass adds the bias,
-    /// applies the ReLU and writes the valid pixels into the destination's channel slice. The
+    /// sliding-window matrix with row stride `cin`. One product over the three kernel rows' runs
+    /// (k = 3·cin each, [`Lhs::segments`]) then computes every output pixel of the tile in padded-width order, the two
+    /// pad columns of each row included (computed and dropped: the product's row map skips them),
+    /// the bias added and the ReLU applied as the registers are stored into the destination's
+    /// channel slice. The
     /// slab is 1 + 2/R times the tile's input, against im2col's 9 times.
     fn forward_3x3(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
-        let (h, w, cin, n) = (x.h, x.w, self.cin, self.cout);
+        let (h, w, cin) = (x.h, x.w, self.cin);
         let wp = w + 2;
         let threads = rayon::current_num_threads().max(1);
-        let by_cache = (TILE_FLOATS / (wp * (cin + n))).max(1);
+        let by_cache = (TILE_FLOATS / (wp * cin)).max(1);
         let rows = by_cache.min(h.div_ceil(threads)).max(1);
-        let bias = &self.bias[..n];
         let kr = 3 * cin; // one kernel row's taps
         dst[..h * w * ldc].par_chunks_mut(rows * w * ldc).enumerate().for_each(|(t, c)| {
             let y0 = t * rows;
             let r = c.len() / (w * ldc);
             COL.with_borrow_mut(|buf| {
                 let slab_len = (r + 2) * wp * cin;
-                let m = r * wp - 2; // the last row's two pad columns are not needed
-                if buf.len() < slab_len + r * wp * n {
-                    buf.resize(slab_len + r * wp * n, 0.0);
+                if buf.len() < slab_len {
+                    buf.resize(slab_len, 0.0);
                 }
-                let (slab, out) = buf.split_at_mut(slab_len);
+                let slab = &mut buf[..slab_len];
                 for (i, srow) in slab.chunks_exact_mut(wp * cin).enumerate() {
                     padded_row(x, (y0 + i) as isize - 1, srow);
                 }
-                let out = &mut out[..r * wp * n];
-                for ky in 0..3 {
-                    let a = &slab[ky * wp * cin..];
-                    if ky == 0 {
-                        gemm(m, a, cin, &self.w, ky * kr, kr, out, n);
-                    } else {
-                        gemm_add(m, a, cin, &self.w, ky * kr, kr, out, n);
-                    }
-                }
-                write_tile(out, wp * n, c, w * ldc, ldc, off, bias, relu);
+                // The last row's two pad columns are not needed (and would read past the slab).
+                let m = r * wp - 2;
+                let segments = [0, wp * cin, 2 * wp * cin];
+                product(m, Lhs { a: slab, lda: cin, segments: &segments, k: kr }, &self.w, 0, Out { c, ldc, off, period: wp, valid: w }, Epilogue::Bias { relu });
             });
         });
     }
@@ -474,19 +449,18 @@ impl ConvLayer {
     /// the `R` output rows read are consecutive slab rows (`ky` = 0: even rows 0 .. R, 1: odd rows,
     /// 2: even rows 1 .. R + 1). With `P = wq / 2`, output pixel `(i, x)` is then row
     /// `p = i·P + x` of a sliding-window matrix of row stride `2·cin` (row `i` of the slab is
-    /// `wq·cin = P·2·cin` floats on): one gemm with `k = 3·cin` per kernel row over the tile,
+    /// `wq·cin = P·2·cin` floats on): one product over the three kernel rows' runs (`k = 3·cin` each) over the tile,
     /// the rows `x ≥ ow` (one or two per output row) computed and dropped. The slab is about
     /// 4·cin floats per output pixel, against im2col's 9·cin.
     fn forward_3x3_s2(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
-        let (h, w, cin, n) = (x.h, x.w, self.cin, self.cout);
+        let (h, w, cin) = (x.h, x.w, self.cin);
         let (oh, ow) = self.out_hw(h, w);
         let wq = (w + 2).next_multiple_of(2);
         let pq = wq / 2;
         debug_assert!(ow < pq);
         let threads = rayon::current_num_threads().max(1);
-        let by_cache = (TILE_FLOATS / (pq * (4 * cin + n))).max(1);
+        let by_cache = (TILE_FLOATS / (pq * 4 * cin)).max(1);
         let rows = by_cache.min(oh.div_ceil(threads)).max(1);
-        let bias = &self.bias[..n];
         let kr = 3 * cin;
         dst[..oh * ow * ldc].par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
             let y0 = t * rows;
@@ -494,10 +468,10 @@ impl ConvLayer {
             COL.with_borrow_mut(|buf| {
                 let row_len = wq * cin;
                 let slab_len = (2 * r + 1) * row_len;
-                if buf.len() < slab_len + r * pq * n {
-                    buf.resize(slab_len + r * pq * n, 0.0);
+                if buf.len() < slab_len {
+                    buf.resize(slab_len, 0.0);
                 }
-                let (slab, out) = buf.split_at_mut(slab_len);
+                let slab = &mut buf[..slab_len];
                 // Tile-relative input row j (padded row 2·y0 + j, input row 2·y0 + j − 1) goes to
                 // slab row j / 2 (even j) or r + 1 + j / 2 (odd j).
                 for j in 0..2 * r + 1 {
@@ -505,23 +479,11 @@ impl ConvLayer {
                     padded_row(x, (2 * y0 + j) as isize - 1, &mut slab[at * row_len..(at + 1) * row_len]);
                 }
                 // The last output row's rows from x = ow on are not needed (and would read past
-                // the slab's last row).
+                // the slab's last row). Kernel row 0 reads the even rows from slab row 0, row 1
+                // the odd rows from slab row r + 1, row 2 the even rows from slab row 1.
                 let m = (r - 1) * pq + ow;
-                let out = &mut out[..r * pq * n];
-                for ky in 0..3 {
-                    let first = match ky {
-                        0 => 0,
-                        1 => r + 1,
-                        _ => 1,
-                    };
-                    let a = &slab[first * row_len..];
-                    if ky == 0 {
-                        gemm(m, a, 2 * cin, &self.w, ky * kr, kr, out, n);
-                    } else {
-                        gemm_add(m, a, 2 * cin, &self.w, ky * kr, kr, out, n);
-                    }
-                }
-                write_tile(out, pq * n, c, ow * ldc, ldc, off, bias, relu);
+                let segments = [0, (r + 1) * row_len, row_len];
+                product(m, Lhs { a: slab, lda: 2 * cin, segments: &segments, k: kr }, &self.w, 0, Out { c, ldc, off, period: pq, valid: ow }, Epilogue::Bias { relu });
             });
         });
     }
@@ -585,30 +547,6 @@ fn padded_row(x: View<'_>, iy: isize, srow: &mut [f32]) {
         for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
             let at = (base + px) * x.stride + x.off;
             d.copy_from_slice(&x.data[at..at + cin]);
-        }
-    }
-}
-
-/// A slab tile's gemm result `out` (rows of `out_row` floats, `n = bias.len()` channels a pixel,
-/// pad pixels at the end of each row) into the destination tile `c` (rows of `c_row` floats,
-/// pixel stride `ldc`, channels `off .. off + n`), bias added and, when `relu`, ReLU applied;
-/// the pad pixels dropped.
-#[allow(clippy::too_many_arguments)]
-fn write_tile(out: &[f32], out_row: usize, c: &mut [f32], c_row: usize, ldc: usize, off: usize, bias: &[f32], relu: bool) {
-    let n = bias.len();
-    for (orow, crow) in out.chunks_exact(out_row).zip(c.chunks_exact_mut(c_row)) {
-        for (o, px) in orow.chunks_exact(n).zip(crow.chunks_exact_mut(ldc)) {
-            let d = &mut px[off..off + n];
-            if relu {
-                for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
-                    let x = *v + *b;
-                    *d = if x > 0.0 { x } else { 0.0 };
-                }
-            } else {
-                for ((d, v), b) in d.iter_mut().zip(o).zip(bias) {
-                    *d = *v + *b;
-                }
-            }
         }
     }
 }

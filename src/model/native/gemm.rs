@@ -16,7 +16,7 @@ use pulp::{Simd, WithSimd};
 const PAD: usize = 16;
 
 /// A row-major `k × n` right-hand side, each row padded with zeros to `ld` (a multiple of 16)
-/// floats.
+/// floats, and a bias row `[n]` (zeros unless given) padded the same way.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Panel {
     /// Rows.
@@ -25,10 +25,11 @@ pub(crate) struct Panel {
     pub(crate) n: usize,
     ld: usize,
     data: Vec<f32>,
+    bias: Vec<f32>,
 }
 
 impl Panel {
-    /// From row-major `b` (`k × n`, contiguous).
+    /// From row-major `b` (`k × n`, contiguous), with a zero bias.
     pub(crate) fn new(b: &[f32], k: usize, n: usize) -> Panel {
         assert_eq!(b.len(), k * n, "panel: {} floats for {k} × {n}", b.len());
         let ld = n.next_multiple_of(PAD).max(PAD);
@@ -38,44 +39,91 @@ impl Panel {
                 dst[..n].copy_from_slice(src);
             }
         }
-        Panel { k, n, ld, data }
+        Panel { k, n, ld, data, bias: vec![0.0; ld] }
     }
+
+    /// The same panel with bias `bias` (`[n]`), which [`Epilogue::Bias`] adds.
+    pub(crate) fn with_bias(mut self, bias: &[f32]) -> Panel {
+        assert_eq!(bias.len(), self.n, "panel bias of {} for {} columns", bias.len(), self.n);
+        self.bias[..self.n].copy_from_slice(bias);
+        self
+    }
+}
+
+/// The left-hand side of a product: row `i`'s `K = segments.len() · k` elements are the
+/// `segments.len()` runs of `k` floats at `a[i·lda + segments[s]]`, `s` in order (one run for a
+/// plain matrix; a 3×3 convolution's three kernel rows for its input slab). Runs may overlap
+/// (`lda < k`: a sliding window).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Lhs<'a> {
+    pub(crate) a: &'a [f32],
+    pub(crate) lda: usize,
+    pub(crate) segments: &'a [usize],
+    pub(crate) k: usize,
+}
+
+/// Where the rows of a product go: row `i` is pixel `x = i mod period` of output row `i / period`;
+/// it is written to `c[((i / period)·valid + x)·ldc + off + j]` when `x < valid` and dropped
+/// otherwise (the pad columns of a convolution's slab); `period = valid = m` for a plain matrix.
+#[derive(Debug)]
+pub(crate) struct Out<'a> {
+    pub(crate) c: &'a mut [f32],
+    pub(crate) ldc: usize,
+    pub(crate) off: usize,
+    pub(crate) period: usize,
+    pub(crate) valid: usize,
+}
+
+/// What is done with the product before it is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Epilogue {
+    /// Stored as it is.
+    #[cfg_attr(not(test), allow(dead_code))]
+    Set,
+    /// Added to what the output holds.
+    Add,
+    /// The panel's bias added, then ReLU when `relu`.
+    Bias { relu: bool },
+}
+
+/// `C = A · B[p0 .. p0 + K]` over `m` rows, stored through `out` as `epilogue` says: `B`'s rows
+/// `p0 ..` in the order of `lhs`'s runs. Single-threaded: callers split the rows across threads.
+pub(crate) fn product(m: usize, lhs: Lhs<'_>, b: &Panel, p0: usize, out: Out<'_>, epilogue: Epilogue) {
+    let n = b.n;
+    if m == 0 || n == 0 {
+        return;
+    }
+    let Lhs { a, lda, segments, k } = lhs;
+    let segments = if k == 0 { &[][..] } else { segments };
+    let kt = segments.len() * k;
+    assert!(p0 + kt <= b.k, "gemm: rows {p0}..{} of a {}-row panel", p0 + kt, b.k);
+    assert!(out.period >= 1 && out.valid >= 1 && out.valid <= out.period, "gemm: row map {} of {}", out.valid, out.period);
+    let last = (m - 1) / out.period * out.valid + ((m - 1) % out.period).min(out.valid - 1);
+    assert!(out.ldc >= out.off + n && out.c.len() >= last * out.ldc + out.off + n, "gemm: output of {} floats, pixel stride {}, channels {}+{n}, for {m} rows", out.c.len(), out.ldc, out.off);
+    if kt > 0 {
+        let reach = segments.iter().max().copied().unwrap_or(0) + k;
+        assert!(lda >= 1 && a.len() >= (m - 1) * lda + reach, "gemm: input of {} floats, row stride {lda}, for {m} rows reaching {reach}", a.len());
+    }
+    let b_rows = &b.data[p0 * b.ld..(p0 + kt) * b.ld];
+    let shape = Shape { m, k, segments, a, lda, b: b_rows, ldb: b.ld, n, bias: &b.bias, epilogue, ldc: out.ldc, off: out.off, period: out.period, valid: out.valid };
+    pulp::Arch::new().dispatch(Product { shape, c: out.c });
 }
 
 /// `c[i·ldc + j] = Σ_p a[i·lda + p] · b[p0 + p, j]` for `i < m`, `j < b.n`, `p < k`: rows `p0 ..
 /// p0 + k` of `b`; `a` row-major with row stride `lda` (rows may overlap: `lda < k` reads a
 /// sliding window); `c` row-major with row stride `ldc ≥ n`. Elements of `c` outside the `m × n`
-/// block are left as they are; `c` is not read. Single-threaded: callers split the rows across
-/// threads.
+/// block are left as they are; `c` is not read.
+#[cfg(test)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn gemm(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize) {
-    product(m, a, lda, b, p0, k, c, ldc, false);
+    product(m, Lhs { a, lda, segments: &[0], k }, b, p0, Out { c, ldc, off: 0, period: m.max(1), valid: m.max(1) }, Epilogue::Set);
 }
 
 /// [`gemm`] added to what `c` holds.
+#[cfg(test)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn gemm_add(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize) {
-    product(m, a, lda, b, p0, k, c, ldc, true);
-}
-
-#[allow(clippy::too_many_arguments)]
-fn product(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize, add: bool) {
-    let n = b.n;
-    if m == 0 || n == 0 {
-        return;
-    }
-    assert!(p0 + k <= b.k, "gemm: rows {p0}..{} of a {}-row panel", p0 + k, b.k);
-    assert!(ldc >= n && c.len() >= (m - 1) * ldc + n, "gemm: output of {} floats, row stride {ldc}, for {m} × {n}", c.len());
-    if k == 0 {
-        if !add {
-            c.chunks_mut(ldc).take(m).for_each(|row| row[..n].fill(0.0));
-        }
-        return;
-    }
-    assert!(lda >= 1 && a.len() >= (m - 1) * lda + k, "gemm: input of {} floats, row stride {lda}, for {m} × {k}", a.len());
-    let b = &b.data[p0 * b.ld..(p0 + k) * b.ld];
-    let ldb = b.len() / k;
-    pulp::Arch::new().dispatch(Product { shape: Shape { m, k, n, a, lda, b, ldb, ldc, add }, c });
+    product(m, Lhs { a, lda, segments: &[0], k }, b, p0, Out { c, ldc, off: 0, period: m.max(1), valid: m.max(1) }, Epilogue::Add);
 }
 
 struct Product<'a> {
@@ -83,18 +131,23 @@ struct Product<'a> {
     c: &'a mut [f32],
 }
 
-/// Everything of a product but its output.
+/// Everything of a product but its output buffer.
 #[derive(Clone, Copy)]
 struct Shape<'a> {
     m: usize,
     k: usize,
-    n: usize,
+    segments: &'a [usize],
     a: &'a [f32],
     lda: usize,
     b: &'a [f32],
     ldb: usize,
+    n: usize,
+    bias: &'a [f32],
+    epilogue: Epilogue,
     ldc: usize,
-    add: bool,
+    off: usize,
+    period: usize,
+    valid: usize,
 }
 
 impl WithSimd for Product<'_> {
@@ -106,8 +159,9 @@ impl WithSimd for Product<'_> {
         let l = S::F32_LANES;
         let nvec = p.n.div_ceil(l);
         // Column panels of 2 vectors (3 when exactly 3 are left: 24 columns on AVX2), rows in
-        // blocks as tall as the registers allow (measured on AVX-512: 12 rows × 2 vectors ran
-        // faster than 8 or 14).
+        // blocks of 8 on AVX-512 (measured on a 3×3 convolution's slab, 2026-12-17: 12 rows × 2
+        // vectors ran 1.7× slower than 8 — the twelve row pointers and the accumulators then
+        // spill — and 6 or 10 no faster than 8).
         let mut v0 = 0;
         while v0 < nvec {
             let nv = match nvec - v0 {
@@ -118,9 +172,9 @@ impl WithSimd for Product<'_> {
             let j0 = v0 * l;
             let cols = (p.n - j0).min(nv * l);
             match (nv, l >= 16) {
-                (1, true) => rows::<S, 12, 1>(simd, p, c, j0, cols),
-                (2, true) => rows::<S, 12, 2>(simd, p, c, j0, cols),
-                (3, true) => rows::<S, 8, 3>(simd, p, c, j0, cols),
+                (1, true) => rows::<S, 8, 1>(simd, p, c, j0, cols),
+                (2, true) => rows::<S, 8, 2>(simd, p, c, j0, cols),
+                (3, true) => rows::<S, 6, 3>(simd, p, c, j0, cols),
                 (1, false) => rows::<S, 8, 1>(simd, p, c, j0, cols),
                 (2, false) => rows::<S, 6, 2>(simd, p, c, j0, cols),
                 _ => rows::<S, 4, 3>(simd, p, c, j0, cols),
@@ -149,33 +203,53 @@ fn rows<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &mu
 fn block<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], i0: usize, j0: usize, cols: usize) {
     let l = S::F32_LANES;
     let k = p.k;
-    let arows: [&[f32]; MR] = core::array::from_fn(|r| &p.a[(i0 + r) * p.lda..(i0 + r) * p.lda + k]);
-    let mut acc = [[simd.splat_f32s(0.0); NV]; MR];
+    let start = match p.epilogue {
+        Epilogue::Bias { .. } => {
+            let (bv, _) = S::as_simd_f32s(&p.bias[j0..j0 + NV * l]);
+            core::array::from_fn(|v| bv[v])
+        }
+        _ => [simd.splat_f32s(0.0); NV],
+    };
+    let mut acc = [start; MR];
     let b = &p.b[j0..];
-    for q in 0..k {
-        let (bv, _) = S::as_simd_f32s(&b[q * p.ldb..q * p.ldb + NV * l]);
-        let bv: [S::f32s; NV] = core::array::from_fn(|v| bv[v]);
-        for r in 0..MR {
-            let x = simd.splat_f32s(arows[r][q]);
-            for v in 0..NV {
-                acc[r][v] = simd.mul_add_f32s(x, bv[v], acc[r][v]);
+    for (s, &seg) in p.segments.iter().enumerate() {
+        let arows: [&[f32]; MR] = core::array::from_fn(|r| &p.a[(i0 + r) * p.lda + seg..(i0 + r) * p.lda + seg + k]);
+        let b = &b[s * k * p.ldb..];
+        for q in 0..k {
+            let (bv, _) = S::as_simd_f32s(&b[q * p.ldb..q * p.ldb + NV * l]);
+            let bv: [S::f32s; NV] = core::array::from_fn(|v| bv[v]);
+            for r in 0..MR {
+                let x = simd.splat_f32s(arows[r][q]);
+                for v in 0..NV {
+                    acc[r][v] = simd.mul_add_f32s(x, bv[v], acc[r][v]);
+                }
             }
         }
     }
+    let zero = simd.splat_f32s(0.0);
     for (r, acc) in acc.iter().enumerate() {
-        let at = (i0 + r) * p.ldc + j0;
+        let i = i0 + r;
+        let x = i % p.period;
+        if x >= p.valid {
+            continue;
+        }
+        let at = ((i / p.period) * p.valid + x) * p.ldc + p.off + j0;
         let crow = &mut c[at..at + cols];
         for (v, &val) in acc.iter().enumerate() {
             let lo = v * l;
             if lo >= cols {
                 break;
             }
+            let val = match p.epilogue {
+                Epilogue::Bias { relu: true } => simd.max_f32s(val, zero),
+                _ => val,
+            };
             let dst = &mut crow[lo..(lo + l).min(cols)];
             if dst.len() == l {
                 let (h, _) = S::as_mut_simd_f32s(dst);
-                h[0] = if p.add { simd.add_f32s(val, h[0]) } else { val };
+                h[0] = if p.epilogue == Epilogue::Add { simd.add_f32s(val, h[0]) } else { val };
             } else {
-                let val = if p.add { simd.add_f32s(val, simd.partial_load_f32s(dst)) } else { val };
+                let val = if p.epilogue == Epilogue::Add { simd.add_f32s(val, simd.partial_load_f32s(dst)) } else { val };
                 simd.partial_store_f32s(dst, val);
             }
         }
@@ -257,5 +331,30 @@ mod tests {
                 assert!((*g as f64 - w).abs() <= 1e-5 * (1.0 + w.abs()) * (k as f64).sqrt(), "band {p0}+{k}: {g} vs {w}");
             }
         }
+    }
+
+    /// The row map and the fused bias + ReLU, by hand: a 2-row "image" of 3 valid pixels and one
+    /// pad pixel per row (period 4), two runs of k = 1 per row (segments 0 and 1 over a sliding
+    /// window of stride 1), 2 output channels written at channel 1 of a 4-channel destination.
+    #[test]
+    fn row_map_and_bias_by_hand() {
+        // Row i's inputs are (a[i], a[i + 1]); B = [[1, 2], [10, 20]], bias (0.5, -100).
+        let a: Vec<f32> = (0..9).map(|i| i as f32).collect();
+        let b = Panel::new(&[1.0, 2.0, 10.0, 20.0], 2, 2).with_bias(&[0.5, -100.0]);
+        let mut c = vec![-7.0f32; 6 * 4];
+        let m = 7; // rows 0..7: pixels (0,0) (0,1) (0,2) pad (1,0) (1,1) (1,2)
+        product(m, Lhs { a: &a, lda: 1, segments: &[0, 1], k: 1 }, &b, 0, Out { c: &mut c, ldc: 4, off: 1, period: 4, valid: 3 }, Epilogue::Bias { relu: true });
+        let want_row = |i: usize| {
+            let (x0, x1) = (i as f32, i as f32 + 1.0);
+            [(x0 + 10.0 * x1 + 0.5).max(0.0), (2.0 * x0 + 20.0 * x1 - 100.0).max(0.0)]
+        };
+        for (px, i) in [0, 1, 2, 4, 5, 6].into_iter().enumerate() {
+            let got = &c[px * 4..px * 4 + 4];
+            let w = want_row(i);
+            assert_eq!(got, &[-7.0, w[0], w[1], -7.0], "pixel {px} (row {i})");
+        }
+        // Row 6 (x0 = 6): 6 + 70 + 0.5 = 76.5 and 12 + 140 − 100 = 52; row 0: 10.5 and 0 (ReLU).
+        assert_eq!(&c[1..3], &[10.5, 0.0]);
+        assert_eq!(&c[5 * 4 + 1..5 * 4 + 3], &[76.5, 52.0]);
     }
 }

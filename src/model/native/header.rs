@@ -7,7 +7,7 @@
 use rayon::prelude::*;
 
 use super::conv::{with_thread_kept, Act, ConvLayer, View};
-use super::gemm::{gemm, Panel};
+use super::gemm::{product, Epilogue, Lhs, Out, Panel};
 use crate::model::roi::{GridExtent, Roi};
 
 thread_local! {
@@ -40,7 +40,7 @@ impl Dense {
     /// From its weights `w` (row-major `[d_in, d_out]`) and bias `b` (`[d_out]`).
     pub(crate) fn new(w: Vec<f32>, b: Vec<f32>, d_in: usize, d_out: usize) -> Dense {
         assert_eq!((w.len(), b.len()), (d_in * d_out, d_out), "linear {d_in} → {d_out}: weights of {}, bias of {}", w.len(), b.len());
-        let panel = Panel::new(&w, d_in, d_out);
+        let panel = Panel::new(&w, d_in, d_out).with_bias(&b);
         Dense { w, b, d_in, d_out, panel }
     }
 
@@ -61,13 +61,8 @@ impl Dense {
     /// [`Dense::forward`] into the slice `y`, exactly `[n, d_out]`.
     pub(crate) fn forward_to(&self, x: &[f32], n: usize, relu: bool, y: &mut [f32]) {
         assert_eq!(y.len(), n * self.d_out, "linear: output of {} for {n} × {}", y.len(), self.d_out);
-        gemm(n, x, self.d_in, &self.panel, 0, self.d_in, y, self.d_out);
-        for row in y.chunks_exact_mut(self.d_out) {
-            for (v, b) in row.iter_mut().zip(&self.b) {
-                let x = *v + *b;
-                *v = if relu && x <= 0.0 { 0.0 } else { x };
-            }
-        }
+        let out = Out { c: y, ldc: self.d_out, off: 0, period: n.max(1), valid: n.max(1) };
+        product(n, Lhs { a: x, lda: self.d_in, segments: &[0], k: self.d_in }, &self.panel, 0, out, Epilogue::Bias { relu });
     }
 }
 
