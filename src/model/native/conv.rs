@@ -200,15 +200,21 @@ impl Act {
         assert_eq!(data.len(), c * h * w, "CHW buffer of {} floats for [{c}, {h}, {w}]", data.len());
         assert_eq!(out.len(), c * h * w, "from_chw_in: destination of {} floats", out.len());
         if c > 0 && w > 0 {
-            // By output row, in blocks of `BX` pixels (`BX · c` floats, a few kB: the block stays in
-            // L1 while each channel's `BX` contiguous source floats are spread into it).
+            // By output row, in blocks of `BX` pixels. The lidar raster is mostly zeros (an
+            // occupancy grid): the row is zero-filled and only the blocks of a channel's row that
+            // hold a value other than +0.0 (checked by OR-ing the bits, which vectorizes) are
+            // spread into it, so a sparse input costs a scan rather than a scatter of every float.
             const BX: usize = 16;
             for_chunks(&mut out, w * c, |y, row| {
-                for (bi, blk) in row.chunks_mut(BX * c).enumerate() {
-                    let (x0, n) = (bi * BX, blk.len() / c);
-                    for ch in 0..c {
-                        let src = &data[(ch * h + y) * w + x0..][..n];
-                        for (d, v) in blk[ch..].iter_mut().step_by(c).zip(src) {
+                row.fill(0.0);
+                for ch in 0..c {
+                    let src = &data[(ch * h + y) * w..(ch * h + y + 1) * w];
+                    for (bi, blk) in src.chunks(BX).enumerate() {
+                        if blk.iter().fold(0u32, |acc, v| acc | v.to_bits()) == 0 {
+                            continue;
+                        }
+                        let dst = &mut row[bi * BX * c + ch..];
+                        for (d, v) in dst.iter_mut().step_by(c).zip(blk) {
                             *d = *v;
                         }
                     }
@@ -682,5 +688,25 @@ mod tests {
         let a = Act::from_chw(&v, 3, 5, 7);
         assert_eq!(a.data[(2 * 7 + 4) * 3 + 1], v[(5 + 2) * 7 + 4], "pixel (2, 4) channel 1");
         assert_eq!(a.to_chw(), v);
+    }
+
+    /// A sparse channels-first input (most 16-pixel blocks zero, a few values, a −0.0 and a NaN
+    /// among them; rows not a multiple of 16) converted into a buffer full of other values: every
+    /// float lands where the dense rule puts it, bit for bit.
+    #[test]
+    fn sparse_input_converts_bit_for_bit() {
+        let (c, h, w) = (5, 6, 37);
+        let mut v = vec![0.0f32; c * h * w];
+        for (i, x) in [(3, 1.5), (40, -2.0), (111, -0.0), (200, f32::NAN), (c * h * w - 1, 7.0), (36, 0.25)] {
+            v[i] = x;
+        }
+        let a = Act::from_chw_in(&v, c, h, w, vec![9.0; c * h * w]);
+        for ch in 0..c {
+            for y in 0..h {
+                for x in 0..w {
+                    assert_eq!(a.data[(y * w + x) * c + ch].to_bits(), v[(ch * h + y) * w + x].to_bits(), "[{ch}, {y}, {x}]");
+                }
+            }
+        }
     }
 }
