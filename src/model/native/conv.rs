@@ -239,6 +239,29 @@ impl Act {
     }
 }
 
+/// `d.copy_from_slice(s)` for one pixel's channels: the channel counts of the network as
+/// fixed-size copies (a few vector moves, where the general copy is a `memcpy` call per pixel:
+/// 10⁴–10⁵ calls a layer for the strided reads and the up-samplings).
+#[inline(always)]
+pub(crate) fn copy_run(d: &mut [f32], s: &[f32]) {
+    fn fixed<const N: usize>(d: &mut [f32], s: &[f32]) {
+        let d: &mut [f32; N] = d.try_into().expect("copy_run: lengths differ");
+        *d = s.try_into().expect("copy_run: lengths differ");
+    }
+    match s.len() {
+        3 => fixed::<3>(d, s),
+        4 => fixed::<4>(d, s),
+        7 => fixed::<7>(d, s),
+        8 => fixed::<8>(d, s),
+        16 => fixed::<16>(d, s),
+        24 => fixed::<24>(d, s),
+        32 => fixed::<32>(d, s),
+        48 => fixed::<48>(d, s),
+        64 => fixed::<64>(d, s),
+        _ => d.copy_from_slice(s),
+    }
+}
+
 /// Nearest source index for each output index: burn-flex's own rule (`floor(o · in / out)` in
 /// f64, clamped), so that the two paths pick the same pixels.
 fn nearest_map(input: usize, output: usize) -> Vec<usize> {
@@ -258,7 +281,7 @@ pub fn resize_into(src: View<'_>, h: usize, w: usize, dst: &mut [f32], ldc: usiz
         let sy = my[y];
         for (x, &sx) in mx.iter().enumerate() {
             let s = (sy * src.w + sx) * src.stride + src.off;
-            row[x * ldc + off..x * ldc + off + src.c].copy_from_slice(&src.data[s..s + src.c]);
+            copy_run(&mut row[x * ldc + off..x * ldc + off + src.c], &src.data[s..s + src.c]);
         }
     });
 }
@@ -525,7 +548,7 @@ impl ConvLayer {
                             d.fill(0.0);
                         } else {
                             let at = (base + ix as usize) * x.stride + x.off;
-                            d.copy_from_slice(&x.data[at..at + cin]);
+                            copy_run(d, &x.data[at..at + cin]);
                         }
                     }
                 }
@@ -552,7 +575,7 @@ fn padded_row(x: View<'_>, iy: isize, srow: &mut [f32]) {
     } else {
         for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
             let at = (base + px) * x.stride + x.off;
-            d.copy_from_slice(&x.data[at..at + cin]);
+            copy_run(d, &x.data[at..at + cin]);
         }
     }
 }

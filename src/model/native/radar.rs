@@ -135,7 +135,7 @@ impl NativeRadar {
         // Every cell first takes the background, as burn's dense fill does.
         let mut out = self.pool.act(h, w, r);
         for px in out.data.chunks_exact_mut(r) {
-            px.copy_from_slice(&self.background);
+            super::conv::copy_run(px, &self.background);
         }
         mark("radar_module", "background");
         if u == 0 {
@@ -220,7 +220,7 @@ impl NativeRadar {
         self.contrib.put(contrib);
         mark("radar_module", "temporal_mlp");
         for (row, &flat) in fused.chunks_exact(r).zip(cells) {
-            out.data[flat as usize * r..][..r].copy_from_slice(row);
+            super::conv::copy_run(&mut out.data[flat as usize * r..][..r], row);
         }
         self.fused.put(fused);
         mark("radar_module", "scatter");
