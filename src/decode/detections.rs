@@ -2,7 +2,7 @@
 //! cells by score, rotated NMS, and the trajectory header's waypoints turned into the reference
 //! frame with their Laplace scales and mode probabilities.
 
-use super::boxes::{BevBox, nms_rotated, top_k};
+use super::boxes::{BevBox, nms_rotated};
 
 /// A waypoint of one mode, reference vehicle frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,15 +74,23 @@ fn sigmoid(x: f32) -> f64 {
 pub fn decode_boxes(det: &[f32], h: usize, w: usize, x_min: f64, y_min: f64, res: f64, cfg: &DecodeConfig) -> Vec<(BevBox, f64)> {
     let plane = h * w;
     assert_eq!(det.len(), 7 * plane, "det map must be [7, H, W]");
-    let scores: Vec<f32> = det[..plane].to_vec();
-    let cand = top_k(&scores, cfg.top_k);
+    let scores = &det[..plane];
+    // The `top_k` highest-scoring cells that pass the threshold: the cells that pass, ordered as
+    // `top_k` orders (score descending, then index), cut to `top_k`. The same cells in the same
+    // order as the `top_k` of all cells with the failing ones dropped (when `top_k` or more pass,
+    // the `top_k` highest all pass), without sorting the whole grid: at the paper's 0.1 threshold
+    // a few dozen cells of 10⁴ pass.
+    // A logit below the threshold's (less a margin far above the sigmoid's rounding) cannot pass,
+    // so most cells skip the exponential; the sigmoid decides at the edge.
+    let thr = cfg.score_threshold;
+    let lo = if thr > 0.0 && thr < 1.0 { (thr / (1.0 - thr)).ln() - 1e-6 } else { f64::NEG_INFINITY };
+    let mut cand: Vec<usize> = (0..plane).filter(|&c| scores[c] as f64 >= lo && sigmoid(scores[c]) >= thr).collect();
+    cand.sort_by(|&i, &j| scores[j].partial_cmp(&scores[i]).unwrap_or(std::cmp::Ordering::Equal).then(i.cmp(&j)));
+    cand.truncate(cfg.top_k);
     let mut boxes = Vec::new();
     let mut sc = Vec::new();
     for cell in cand {
         let s = sigmoid(scores[cell]);
-        if !(s >= cfg.score_threshold) {
-            continue;
-        }
         let (row, col) = (cell / w, cell % w);
         let ch = |k: usize| det[k * plane + cell] as f64;
         let yaw = ch(3).atan2(ch(4));
@@ -145,6 +153,48 @@ pub fn decode_trajectories(boxes: &[(BevBox, f64)], waypoints: &[f32], mode_logi
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::decode::boxes::top_k;
+
+    /// Against the definition — the `top_k` highest cells of the whole grid, then those below the
+    /// threshold dropped — on random maps where fewer than, about as many as, and more than
+    /// `top_k` cells pass: the same boxes, scores and order.
+    #[test]
+    fn candidates_equal_top_k_of_all_cells_then_threshold() {
+        let (h, w) = (30, 40);
+        let plane = h * w;
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        for (spread, top) in [(2.0f32, 50usize), (6.0, 50), (6.0, 400), (12.0, 200)] {
+            let mut det: Vec<f32> = (0..7 * plane).map(|_| rnd() * 2.0 - 1.0).collect();
+            for v in &mut det[..plane] {
+                *v = (*v - 0.6) * spread; // logits; quantised so that ties occur
+                *v = (*v * 4.0).round() / 4.0;
+            }
+            let cfg = DecodeConfig { top_k: top, score_threshold: 0.3, nms_iou: 0.1, max_detections: 1000 };
+            let got = decode_boxes(&det, h, w, -20.0, -15.0, 1.0, &cfg);
+            // The definition, step by step.
+            let scores = &det[..plane];
+            let mut boxes = Vec::new();
+            let mut sc = Vec::new();
+            for cell in top_k(scores, top) {
+                let s = sigmoid(scores[cell]);
+                if s < cfg.score_threshold {
+                    continue;
+                }
+                let (row, col) = (cell / w, cell % w);
+                let ch = |k: usize| det[k * plane + cell] as f64;
+                boxes.push(BevBox { x: -20.0 + (col as f64 + 0.5) + ch(1), y: -15.0 + (row as f64 + 0.5) + ch(2), yaw: ch(3).atan2(ch(4)), length: ch(5).clamp(-3.0, 4.0).exp(), width: ch(6).clamp(-3.0, 3.0).exp() });
+                sc.push(s as f32);
+            }
+            let want: Vec<(BevBox, f64)> = nms_rotated(&boxes, &sc, cfg.nms_iou, cfg.max_detections).into_iter().map(|i| (boxes[i], sc[i] as f64)).collect();
+            let passing = scores.iter().filter(|&&v| sigmoid(v) >= 0.3).count();
+            assert!(!want.is_empty(), "spread {spread}: nothing detected ({passing} cells pass)");
+            assert_eq!(got, want, "spread {spread}, top_k {top}: {passing} cells pass");
+        }
+    }
 
     #[test]
     fn boxes_and_trajectories_by_hand() {
