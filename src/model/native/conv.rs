@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use burn::nn::PaddingConfig2d;
 use burn::nn::conv::Conv2d;
 
-use super::gemm::{product, Epilogue, Lhs, Out, Panel};
+use super::gemm::{product, Epilogue, Lhs, Out, Panel, Up};
 
 /// Target size of one thread's im2col tile, floats (≈ 512 KiB: it stays in L2 between being
 /// written and being packed by the gemm).
@@ -262,6 +262,72 @@ pub(crate) fn copy_run(d: &mut [f32], s: &[f32]) {
     }
 }
 
+/// For each source index of a nearest resize from `input` to `output` indices, the range of
+/// output indices that pick it ([`nearest_map`]'s inverse: the map never decreases, so each
+/// source's outputs are one run; empty when a down-sampling skips the source).
+fn inverse_nearest(input: usize, output: usize) -> Vec<(u32, u32)> {
+    let map = nearest_map(input, output);
+    let mut ranges = vec![(0u32, 0u32); input];
+    let mut o = 0;
+    for (s, range) in ranges.iter_mut().enumerate() {
+        let start = o;
+        while o < output && map[o] == s {
+            o += 1;
+        }
+        *range = (start as u32, o as u32);
+    }
+    debug_assert_eq!(o, output);
+    ranges
+}
+
+/// How a convolution's output rows (`oh` of them) are split into tiles and stored: into a
+/// destination of `dw` pixels a row, pixel stride `ldc`, channels from `off`; through the row and
+/// column ranges of a nearest resize when `maps` is set.
+struct Plan<'m> {
+    oh: usize,
+    ldc: usize,
+    off: usize,
+    dw: usize,
+    maps: Option<(&'m [(u32, u32)], &'m [(u32, u32)])>,
+}
+
+impl<'m> Plan<'m> {
+    /// The destination rows output row `y` is stored into.
+    fn dst_rows(&self, y: usize) -> (usize, usize) {
+        match self.maps {
+            Some((rows, _)) => (rows[y].0 as usize, rows[y].1 as usize),
+            None => (y, y + 1),
+        }
+    }
+
+    /// `dst` split into the tiles of `rows` output rows: (first output row, output rows, the
+    /// destination rows they are stored into).
+    fn tiles<'d>(&self, dst: &'d mut [f32], rows: usize) -> Vec<(usize, usize, &'d mut [f32])> {
+        let row_floats = self.dw * self.ldc;
+        let mut out = Vec::with_capacity(self.oh.div_ceil(rows));
+        let mut rest = dst;
+        let mut at = 0; // destination row where `rest` starts
+        for y0 in (0..self.oh).step_by(rows) {
+            let r = rows.min(self.oh - y0);
+            let end = self.dst_rows(y0 + r - 1).1;
+            let (tile, tail) = std::mem::take(&mut rest).split_at_mut((end - at) * row_floats);
+            out.push((y0, r, tile));
+            (rest, at) = (tail, end);
+        }
+        out
+    }
+
+    /// Where a tile's product goes: `c` (the tile's destination rows) for output rows `y0 ..
+    /// y0 + r`, the product's rows `period` apart of which the first `valid` are pixels.
+    fn out<'c>(&self, c: &'c mut [f32], y0: usize, r: usize, period: usize, valid: usize) -> Out<'c>
+    where
+        'm: 'c,
+    {
+        let up = self.maps.map(|(rows, cols)| Up { rows: &rows[y0..y0 + r], row_base: rows[y0].0 as usize, cols, width: self.dw });
+        Out { c, ldc: self.ldc, off: self.off, period, valid, up }
+    }
+}
+
 /// Nearest source index for each output index: burn-flex's own rule (`floor(o · in / out)` in
 /// f64, clamped), so that the two paths pick the same pixels.
 fn nearest_map(input: usize, output: usize) -> Vec<usize> {
@@ -386,133 +452,127 @@ impl ConvLayer {
     /// Into channels `off .. off + cout` of `dst` (`[oh, ow, ldc]`), bias added and, when `relu`,
     /// ReLU applied in the same pass. The other channels of `dst` are not touched.
     pub fn forward_into(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
+        let (oh, ow) = self.out_hw(x.h, x.w);
+        self.forward_into_resized(x, dst, ldc, off, relu, (oh, ow));
+    }
+
+    /// [`Self::forward_into`] with the output nearest-resized to `[dh, dw]` (`to`) as it is
+    /// stored — burn-flex's nearest rule, as [`resize_into`] applies it — so that a branch whose
+    /// output is up-sampled into its block's concatenation writes it there directly, each
+    /// computed pixel stored into the destination pixels that pick it.
+    pub fn forward_into_resized(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize)) {
         assert_eq!(x.c, self.cin, "conv: input has {} channels, the layer takes {}", x.c, self.cin);
         let (oh, ow) = self.out_hw(x.h, x.w);
-        assert!(off + self.cout <= ldc && dst.len() >= oh * ow * ldc, "conv: destination too small");
-        let m = oh * ow;
-        if m == 0 {
+        let (dh, dw) = to;
+        assert!(dh >= oh && dw >= ow, "conv: resizing {oh} × {ow} to {dh} × {dw} is not an up-sampling");
+        assert!(off + self.cout <= ldc && dst.len() >= dh * dw * ldc, "conv: destination too small");
+        if oh * ow == 0 || dh * dw == 0 {
             return;
         }
-        let kk = self.k * self.k * self.cin;
-        let direct = self.k == 1 && self.stride == 1 && self.pad == 0;
-        // Tiles of whole output rows, about TILE_FLOATS of im2col each, and at least one tile per
-        // thread when there are enough rows.
+        let maps = ((dh, dw) != (oh, ow)).then(|| (inverse_nearest(oh, dh), inverse_nearest(ow, dw)));
+        let plan = Plan { oh, ldc, off, dw, maps: maps.as_ref().map(|(r, c)| (r.as_slice(), c.as_slice())) };
+        let dst = &mut dst[..dh * dw * ldc];
         let threads = rayon::current_num_threads().max(1);
-        let by_cache = (TILE_FLOATS / (ow * kk.max(1))).max(1);
         let by_threads = oh.div_ceil(threads).max(1);
-        let rows = by_cache.min(by_threads);
-        let dst = &mut dst[..m * ldc];
         let epilogue = Epilogue::Bias { relu };
+        let kk = self.k * self.k * self.cin;
         if self.k == 3 && self.stride == 1 && self.pad == 1 && ow >= 4 {
-            return self.forward_3x3(x, dst, ldc, off, relu);
-        }
-        if self.k == 3 && self.stride == 2 && self.pad == 1 && ow >= 4 {
-            return self.forward_3x3_s2(x, dst, ldc, off, relu);
-        }
-        if direct {
-            dst.par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
-                let pixels = c.len() / ldc;
-                let p0 = t * rows * ow;
-                let a = &x.data[p0 * x.stride + x.off..];
-                product(pixels, Lhs { a, lda: x.stride, segments: &[0], k: kk }, &self.w, 0, Out { c, ldc, off, period: pixels, valid: pixels }, epilogue);
+            // The 3×3, stride 1, padding 1 convolution without im2col. Each tile of output rows
+            // copies its input rows, zero-padded by one pixel on every side, into a dense slab
+            // `[R + 2, w + 2, cin]`; in that slab the three taps of kernel row `ky` for output
+            // pixel `(r, x)` are the `3·cin` contiguous floats at `((r + ky)·(w + 2) + x)·cin`, so
+            // row `p = r·(w + 2) + x` of a sliding-window matrix with row stride `cin`. One product
+            // over the three kernel rows' runs (k = 3·cin each, [`Lhs::segments`]) computes every
+            // output pixel of the tile in padded-width order, the two pad columns of each row
+            // included (computed and dropped: the product's row map skips them), the bias added
+            // and the ReLU applied as the registers are stored into the destination's channel
+            // slice. The slab is 1 + 2/R times the tile's input, against im2col's 9 times.
+            let (w, cin) = (x.w, self.cin);
+            let wp = w + 2;
+            let rows = (TILE_FLOATS / (wp * cin)).max(1).min(by_threads);
+            let kr = 3 * cin;
+            plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+                COL.with_borrow_mut(|buf| {
+                    let slab_len = (r + 2) * wp * cin;
+                    if buf.len() < slab_len {
+                        buf.resize(slab_len, 0.0);
+                    }
+                    let slab = &mut buf[..slab_len];
+                    for (i, srow) in slab.chunks_exact_mut(wp * cin).enumerate() {
+                        padded_row(x, (y0 + i) as isize - 1, srow);
+                    }
+                    // The last row's two pad columns are not needed (and would read past the slab).
+                    let m = r * wp - 2;
+                    let segments = [0, wp * cin, 2 * wp * cin];
+                    product(m, Lhs { a: slab, lda: cin, segments: &segments, k: kr }, &self.w, 0, plan.out(c, y0, r, wp, w), epilogue);
+                });
             });
             return;
         }
-        dst.par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
-            let pixels = c.len() / ldc;
-            let y0 = t * rows;
+        if self.k == 3 && self.stride == 2 && self.pad == 1 && ow >= 4 {
+            // The 3×3, stride 2, padding 1 convolution without im2col, as the stride-1 one above.
+            // Output pixel `(i, x)` of a tile reads, for kernel row `ky`, the `3·cin` contiguous
+            // floats at padded column `2x` of padded input row `2i + ky` (tile-relative). The
+            // tile's `2R + 1` input rows, zero-padded to an even width `wq ≥ w + 2`, are copied
+            // into a slab with the even rows first and the odd rows after them, so that for each
+            // `ky` the rows the `R` output rows read are consecutive slab rows (`ky` = 0: even rows
+            // 0 .. R, 1: odd rows, 2: even rows 1 .. R + 1). With `P = wq / 2`, output pixel
+            // `(i, x)` is then row `p = i·P + x` of a sliding-window matrix of row stride `2·cin`
+            // (row `i` of the slab is `wq·cin = P·2·cin` floats on): one product over the three
+            // kernel rows' runs (`k = 3·cin` each) over the tile, the rows `x ≥ ow` (one or two
+            // per output row) computed and dropped. The slab is about 4·cin floats per output
+            // pixel, against im2col's 9·cin.
+            let (w, cin) = (x.w, self.cin);
+            let wq = (w + 2).next_multiple_of(2);
+            let pq = wq / 2;
+            debug_assert!(ow < pq);
+            let rows = (TILE_FLOATS / (pq * 4 * cin)).max(1).min(by_threads);
+            let kr = 3 * cin;
+            plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+                COL.with_borrow_mut(|buf| {
+                    let row_len = wq * cin;
+                    let slab_len = (2 * r + 1) * row_len;
+                    if buf.len() < slab_len {
+                        buf.resize(slab_len, 0.0);
+                    }
+                    let slab = &mut buf[..slab_len];
+                    // Tile-relative input row j (padded row 2·y0 + j, input row 2·y0 + j − 1)
+                    // goes to slab row j / 2 (even j) or r + 1 + j / 2 (odd j).
+                    for j in 0..2 * r + 1 {
+                        let at = if j % 2 == 0 { j / 2 } else { r + 1 + j / 2 };
+                        padded_row(x, (2 * y0 + j) as isize - 1, &mut slab[at * row_len..(at + 1) * row_len]);
+                    }
+                    // The last output row's rows from x = ow on are not needed (and would read
+                    // past the slab's last row). Kernel row 0 reads the even rows from slab row
+                    // 0, row 1 the odd rows from slab row r + 1, row 2 the even rows from slab
+                    // row 1.
+                    let m = (r - 1) * pq + ow;
+                    let segments = [0, (r + 1) * row_len, row_len];
+                    product(m, Lhs { a: slab, lda: 2 * cin, segments: &segments, k: kr }, &self.w, 0, plan.out(c, y0, r, pq, ow), epilogue);
+                });
+            });
+            return;
+        }
+        // Tiles of whole output rows, about TILE_FLOATS of im2col each, and at least one tile per
+        // thread when there are enough rows.
+        let rows = (TILE_FLOATS / (ow * kk.max(1))).max(1).min(by_threads);
+        if self.k == 1 && self.stride == 1 && self.pad == 0 {
+            plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+                let a = &x.data[y0 * ow * x.stride + x.off..];
+                product(r * ow, Lhs { a, lda: x.stride, segments: &[0], k: kk }, &self.w, 0, plan.out(c, y0, r, ow, ow), epilogue);
+            });
+            return;
+        }
+        plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+            let pixels = r * ow;
             COL.with_borrow_mut(|col| {
                 // Every element of the tile is written by im2col: the thread's buffer only grows.
                 if col.len() < pixels * kk {
                     col.resize(pixels * kk, 0.0);
                 }
                 let col = &mut col[..pixels * kk];
-                self.im2col(x, y0, pixels / ow, ow, col);
-                product(pixels, Lhs { a: col, lda: kk, segments: &[0], k: kk }, &self.w, 0, Out { c, ldc, off, period: pixels, valid: pixels }, epilogue);
-            });
-        });
-    }
-
-    /// The 3×3, stride 1, padding 1 convolution without im2col. Each tile of output rows copies
-    /// its input rows, zero-padded by one pixel on every side, into a dense slab `[R + 2, w + 2,
-    /// cin]`; in that slab the three taps of kernel row `ky` for output pixel `(r, x)` are the
-    /// `3·cin` contiguous floats at `((r + ky)·(w + 2) + x)·cin`, so row `p = r·(w + 2) + x` of a
-    /// sliding-window matrix with row stride `cin`. One product over the three kernel rows' runs
-    /// (k = 3·cin each, [`Lhs::segments`]) then computes every output pixel of the tile in padded-width order, the two
-    /// pad columns of each row included (computed and dropped: the product's row map skips them),
-    /// the bias added and the ReLU applied as the registers are stored into the destination's
-    /// channel slice. The
-    /// slab is 1 + 2/R times the tile's input, against im2col's 9 times.
-    fn forward_3x3(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
-        let (h, w, cin) = (x.h, x.w, self.cin);
-        let wp = w + 2;
-        let threads = rayon::current_num_threads().max(1);
-        let by_cache = (TILE_FLOATS / (wp * cin)).max(1);
-        let rows = by_cache.min(h.div_ceil(threads)).max(1);
-        let kr = 3 * cin; // one kernel row's taps
-        dst[..h * w * ldc].par_chunks_mut(rows * w * ldc).enumerate().for_each(|(t, c)| {
-            let y0 = t * rows;
-            let r = c.len() / (w * ldc);
-            COL.with_borrow_mut(|buf| {
-                let slab_len = (r + 2) * wp * cin;
-                if buf.len() < slab_len {
-                    buf.resize(slab_len, 0.0);
-                }
-                let slab = &mut buf[..slab_len];
-                for (i, srow) in slab.chunks_exact_mut(wp * cin).enumerate() {
-                    padded_row(x, (y0 + i) as isize - 1, srow);
-                }
-                // The last row's two pad columns are not needed (and would read past the slab).
-                let m = r * wp - 2;
-                let segments = [0, wp * cin, 2 * wp * cin];
-                product(m, Lhs { a: slab, lda: cin, segments: &segments, k: kr }, &self.w, 0, Out { c, ldc, off, period: wp, valid: w }, Epilogue::Bias { relu });
-            });
-        });
-    }
-
-    /// The 3×3, stride 2, padding 1 convolution without im2col, as [`Self::forward_3x3`] does the
-    /// stride-1 one. Output pixel `(i, x)` of a tile reads, for kernel row `ky`, the `3·cin`
-    /// contiguous floats at padded column `2x` of padded input row `2i + ky` (tile-relative). The
-    /// tile's `2R + 1` input rows, zero-padded to an even width `wq ≥ w + 2`, are copied into a
-    /// slab with the even rows first and the odd rows after them, so that for each `ky` the rows
-    /// the `R` output rows read are consecutive slab rows (`ky` = 0: even rows 0 .. R, 1: odd rows,
-    /// 2: even rows 1 .. R + 1). With `P = wq / 2`, output pixel `(i, x)` is then row
-    /// `p = i·P + x` of a sliding-window matrix of row stride `2·cin` (row `i` of the slab is
-    /// `wq·cin = P·2·cin` floats on): one product over the three kernel rows' runs (`k = 3·cin` each) over the tile,
-    /// the rows `x ≥ ow` (one or two per output row) computed and dropped. The slab is about
-    /// 4·cin floats per output pixel, against im2col's 9·cin.
-    fn forward_3x3_s2(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
-        let (h, w, cin) = (x.h, x.w, self.cin);
-        let (oh, ow) = self.out_hw(h, w);
-        let wq = (w + 2).next_multiple_of(2);
-        let pq = wq / 2;
-        debug_assert!(ow < pq);
-        let threads = rayon::current_num_threads().max(1);
-        let by_cache = (TILE_FLOATS / (pq * 4 * cin)).max(1);
-        let rows = by_cache.min(oh.div_ceil(threads)).max(1);
-        let kr = 3 * cin;
-        dst[..oh * ow * ldc].par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, c)| {
-            let y0 = t * rows;
-            let r = c.len() / (ow * ldc);
-            COL.with_borrow_mut(|buf| {
-                let row_len = wq * cin;
-                let slab_len = (2 * r + 1) * row_len;
-                if buf.len() < slab_len {
-                    buf.resize(slab_len, 0.0);
-                }
-                let slab = &mut buf[..slab_len];
-                // Tile-relative input row j (padded row 2·y0 + j, input row 2·y0 + j − 1) goes to
-                // slab row j / 2 (even j) or r + 1 + j / 2 (odd j).
-                for j in 0..2 * r + 1 {
-                    let at = if j % 2 == 0 { j / 2 } else { r + 1 + j / 2 };
-                    padded_row(x, (2 * y0 + j) as isize - 1, &mut slab[at * row_len..(at + 1) * row_len]);
-                }
-                // The last output row's rows from x = ow on are not needed (and would read past
-                // the slab's last row). Kernel row 0 reads the even rows from slab row 0, row 1
-                // the odd rows from slab row r + 1, row 2 the even rows from slab row 1.
-                let m = (r - 1) * pq + ow;
-                let segments = [0, (r + 1) * row_len, row_len];
-                product(m, Lhs { a: slab, lda: 2 * cin, segments: &segments, k: kr }, &self.w, 0, Out { c, ldc, off, period: pq, valid: ow }, Epilogue::Bias { relu });
+                self.im2col(x, y0, r, ow, col);
+                product(pixels, Lhs { a: col, lda: kk, segments: &[0], k: kk }, &self.w, 0, plan.out(c, y0, r, ow, ow), epilogue);
             });
         });
     }
@@ -655,6 +715,38 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// A convolution stored up-sampled (`forward_into_resized`) equals the convolution into a
+    /// temporary then [`resize_into`] — the same floats in the same places, bit for bit — for each
+    /// conv path (3×3 stride 1 and 2, 1×1, im2col) and the network's factors (×2, ×4) and odd
+    /// ones (13 → 25, 7 → 25), with several tiles; the channels outside the slice untouched.
+    #[test]
+    fn convolution_stored_resized_equals_conv_then_resize() {
+        let d = Device::flex();
+        for &(cin, cout, k, s, h, w, dh, dw) in &[
+            (6, 24, 3, 1, 50, 50, 100, 100),
+            (8, 24, 3, 2, 26, 26, 25, 25),
+            (5, 16, 3, 1, 25, 25, 100, 100),
+            (9, 7, 1, 1, 7, 7, 25, 25),
+            (4, 8, 3, 2, 5, 5, 9, 9),
+            (12, 32, 3, 2, 50, 48, 50, 48),
+        ] {
+            let p = k / 2;
+            let conv = Conv2dConfig::new([cin, cout], [k, k]).with_stride([s, s]).with_padding(PaddingConfig2d::Explicit(p, p, p, p)).init(&d);
+            let layer = ConvLayer::from_burn(&conv).unwrap();
+            let x = Act::from_chw(&rand(cin * h * w, (cin * 17 + dh) as u64), cin, h, w);
+            let (oh, ow) = layer.out_hw(h, w);
+            assert!(oh <= dh && ow <= dw);
+            let ldc = cout + 4;
+            let mut want = vec![-3.0f32; dh * dw * ldc];
+            let t = layer.forward(x.view(), true);
+            resize_into(t.view(), dh, dw, &mut want, ldc, 1);
+            let mut got = vec![-3.0f32; dh * dw * ldc];
+            layer.forward_into_resized(x.view(), &mut got, ldc, 1, true, (dh, dw));
+            assert_eq!(got, want, "({cin},{cout},{k},{s}) {h}×{w} → {dh}×{dw}");
+            assert!(got.iter().any(|v| *v > 0.0), "a zero output tests nothing");
         }
     }
 

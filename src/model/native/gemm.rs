@@ -72,6 +72,20 @@ pub(crate) struct Out<'a> {
     pub(crate) off: usize,
     pub(crate) period: usize,
     pub(crate) valid: usize,
+    /// When set, output pixel `(y, x)` (the row map's) is stored, instead of at its own place,
+    /// into every destination pixel of [`Up`]'s ranges for it (a nearest up-sampling).
+    pub(crate) up: Option<Up<'a>>,
+}
+
+/// A nearest resize applied as the product is stored: the product's output row `y` goes to
+/// destination rows `rows[y].0 − row_base .. rows[y].1 − row_base` of `c`, its pixel `x` to
+/// destination columns `cols[x].0 .. cols[x].1` of `width`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Up<'a> {
+    pub(crate) rows: &'a [(u32, u32)],
+    pub(crate) row_base: usize,
+    pub(crate) cols: &'a [(u32, u32)],
+    pub(crate) width: usize,
 }
 
 /// What is done with the product before it is stored.
@@ -98,14 +112,22 @@ pub(crate) fn product(m: usize, lhs: Lhs<'_>, b: &Panel, p0: usize, out: Out<'_>
     let kt = segments.len() * k;
     assert!(p0 + kt <= b.k, "gemm: rows {p0}..{} of a {}-row panel", p0 + kt, b.k);
     assert!(out.period >= 1 && out.valid >= 1 && out.valid <= out.period, "gemm: row map {} of {}", out.valid, out.period);
-    let last = (m - 1) / out.period * out.valid + ((m - 1) % out.period).min(out.valid - 1);
-    assert!(out.ldc >= out.off + n && out.c.len() >= last * out.ldc + out.off + n, "gemm: output of {} floats, pixel stride {}, channels {}+{n}, for {m} rows", out.c.len(), out.ldc, out.off);
+    let reach = match out.up {
+        None => ((m - 1) / out.period * out.valid + ((m - 1) % out.period).min(out.valid - 1)) * out.ldc + out.off + n,
+        Some(up) => {
+            assert!(up.rows.len() >= (m - 1) / out.period + 1 && up.cols.len() >= out.valid, "gemm: resize ranges for {} rows and {} columns, the product has {} and {}", up.rows.len(), up.cols.len(), (m - 1) / out.period + 1, out.valid);
+            let rows_end = up.rows[..(m - 1) / out.period + 1].iter().map(|r| r.1 as usize).max().unwrap_or(0);
+            assert!(up.cols.iter().all(|c| c.1 as usize <= up.width) && rows_end >= up.row_base, "gemm: resize ranges outside the destination");
+            (rows_end - up.row_base) * up.width * out.ldc
+        }
+    };
+    assert!(out.ldc >= out.off + n && out.c.len() >= reach, "gemm: output of {} floats, pixel stride {}, channels {}+{n}, for {m} rows", out.c.len(), out.ldc, out.off);
     if kt > 0 {
         let reach = segments.iter().max().copied().unwrap_or(0) + k;
         assert!(lda >= 1 && a.len() >= (m - 1) * lda + reach, "gemm: input of {} floats, row stride {lda}, for {m} rows reaching {reach}", a.len());
     }
     let b_rows = &b.data[p0 * b.ld..(p0 + kt) * b.ld];
-    let shape = Shape { m, k, segments, a, lda, b: b_rows, ldb: b.ld, n, bias: &b.bias, epilogue, ldc: out.ldc, off: out.off, period: out.period, valid: out.valid };
+    let shape = Shape { m, k, segments, a, lda, b: b_rows, ldb: b.ld, n, bias: &b.bias, epilogue, ldc: out.ldc, off: out.off, period: out.period, valid: out.valid, up: out.up };
     pulp::Arch::new().dispatch(Product { shape, c: out.c });
 }
 
@@ -116,14 +138,14 @@ pub(crate) fn product(m: usize, lhs: Lhs<'_>, b: &Panel, p0: usize, out: Out<'_>
 #[cfg(test)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn gemm(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize) {
-    product(m, Lhs { a, lda, segments: &[0], k }, b, p0, Out { c, ldc, off: 0, period: m.max(1), valid: m.max(1) }, Epilogue::Set);
+    product(m, Lhs { a, lda, segments: &[0], k }, b, p0, Out { c, ldc, off: 0, period: m.max(1), valid: m.max(1), up: None }, Epilogue::Set);
 }
 
 /// [`gemm`] added to what `c` holds.
 #[cfg(test)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn gemm_add(m: usize, a: &[f32], lda: usize, b: &Panel, p0: usize, k: usize, c: &mut [f32], ldc: usize) {
-    product(m, Lhs { a, lda, segments: &[0], k }, b, p0, Out { c, ldc, off: 0, period: m.max(1), valid: m.max(1) }, Epilogue::Add);
+    product(m, Lhs { a, lda, segments: &[0], k }, b, p0, Out { c, ldc, off: 0, period: m.max(1), valid: m.max(1), up: None }, Epilogue::Add);
 }
 
 struct Product<'a> {
@@ -148,6 +170,7 @@ struct Shape<'a> {
     off: usize,
     period: usize,
     valid: usize,
+    up: Option<Up<'a>>,
 }
 
 impl WithSimd for Product<'_> {
@@ -233,25 +256,44 @@ fn block<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &m
         if x >= p.valid {
             continue;
         }
-        let at = ((i / p.period) * p.valid + x) * p.ldc + p.off + j0;
-        let crow = &mut c[at..at + cols];
-        for (v, &val) in acc.iter().enumerate() {
-            let lo = v * l;
-            if lo >= cols {
-                break;
+        let y = i / p.period;
+        let vals: [S::f32s; NV] = core::array::from_fn(|v| match p.epilogue {
+            Epilogue::Bias { relu: true } => simd.max_f32s(acc[v], zero),
+            _ => acc[v],
+        });
+        match p.up {
+            None => store::<S, NV>(simd, p, c, (y * p.valid + x) * p.ldc + p.off + j0, &vals, cols),
+            Some(up) => {
+                let (r0, r1) = up.rows[y];
+                let (c0, c1) = up.cols[x];
+                for dy in r0 as usize - up.row_base..r1 as usize - up.row_base {
+                    for dx in c0 as usize..c1 as usize {
+                        store::<S, NV>(simd, p, c, (dy * up.width + dx) * p.ldc + p.off + j0, &vals, cols);
+                    }
+                }
             }
-            let val = match p.epilogue {
-                Epilogue::Bias { relu: true } => simd.max_f32s(val, zero),
-                _ => val,
-            };
-            let dst = &mut crow[lo..(lo + l).min(cols)];
-            if dst.len() == l {
-                let (h, _) = S::as_mut_simd_f32s(dst);
-                h[0] = if p.epilogue == Epilogue::Add { simd.add_f32s(val, h[0]) } else { val };
-            } else {
-                let val = if p.epilogue == Epilogue::Add { simd.add_f32s(val, simd.partial_load_f32s(dst)) } else { val };
-                simd.partial_store_f32s(dst, val);
-            }
+        }
+    }
+}
+
+/// One row's `cols` values (in `NV` vectors) into `c[at..]`, added to what is there for
+/// [`Epilogue::Add`].
+#[inline(always)]
+fn store<S: Simd, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], at: usize, vals: &[S::f32s; NV], cols: usize) {
+    let l = S::F32_LANES;
+    let crow = &mut c[at..at + cols];
+    for (v, &val) in vals.iter().enumerate() {
+        let lo = v * l;
+        if lo >= cols {
+            break;
+        }
+        let dst = &mut crow[lo..(lo + l).min(cols)];
+        if dst.len() == l {
+            let (h, _) = S::as_mut_simd_f32s(dst);
+            h[0] = if p.epilogue == Epilogue::Add { simd.add_f32s(val, h[0]) } else { val };
+        } else {
+            let val = if p.epilogue == Epilogue::Add { simd.add_f32s(val, simd.partial_load_f32s(dst)) } else { val };
+            simd.partial_store_f32s(dst, val);
         }
     }
 }
@@ -343,7 +385,7 @@ mod tests {
         let b = Panel::new(&[1.0, 2.0, 10.0, 20.0], 2, 2).with_bias(&[0.5, -100.0]);
         let mut c = vec![-7.0f32; 6 * 4];
         let m = 7; // rows 0..7: pixels (0,0) (0,1) (0,2) pad (1,0) (1,1) (1,2)
-        product(m, Lhs { a: &a, lda: 1, segments: &[0, 1], k: 1 }, &b, 0, Out { c: &mut c, ldc: 4, off: 1, period: 4, valid: 3 }, Epilogue::Bias { relu: true });
+        product(m, Lhs { a: &a, lda: 1, segments: &[0, 1], k: 1 }, &b, 0, Out { c: &mut c, ldc: 4, off: 1, period: 4, valid: 3, up: None }, Epilogue::Bias { relu: true });
         let want_row = |i: usize| {
             let (x0, x1) = (i as f32, i as f32 + 1.0);
             [(x0 + 10.0 * x1 + 0.5).max(0.0), (2.0 * x0 + 20.0 * x1 - 100.0).max(0.0)]

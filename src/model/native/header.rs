@@ -61,7 +61,7 @@ impl Dense {
     /// [`Dense::forward`] into the slice `y`, exactly `[n, d_out]`.
     pub(crate) fn forward_to(&self, x: &[f32], n: usize, relu: bool, y: &mut [f32]) {
         assert_eq!(y.len(), n * self.d_out, "linear: output of {} for {n} × {}", y.len(), self.d_out);
-        let out = Out { c: y, ldc: self.d_out, off: 0, period: n.max(1), valid: n.max(1) };
+        let out = Out { c: y, ldc: self.d_out, off: 0, period: n.max(1), valid: n.max(1), up: None };
         product(n, Lhs { a: x, lda: self.d_in, segments: &[0], k: self.d_in }, &self.panel, 0, out, Epilogue::Bias { relu });
     }
 }

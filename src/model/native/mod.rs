@@ -62,6 +62,12 @@ impl Layer {
         let ldc = dst.c;
         self.conv.forward_into(x, &mut dst.data, ldc, off, self.relu);
     }
+    /// Into channels `off ..` of `dst` (`[h, w, ·]`), the output nearest-resized to `[h, w]` as
+    /// it is stored (no larger than `dst`).
+    fn forward_into_resized(&self, x: View<'_>, dst: &mut Act, off: usize, to: (usize, usize)) {
+        let ldc = dst.c;
+        self.conv.forward_into_resized(x, &mut dst.data, ldc, off, self.relu, to);
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -85,30 +91,37 @@ impl Block {
         self.b1.forward_into(x1, &mut cat, 0);
         mark(names[0], "conv");
         let mut branch_into = |layers: &[(&Layer, &'static str)], x: View<'_>, cat: &mut Act, off: usize| {
-            // Straight into the slice when no resizing is needed; else through a temporary.
+            // The last layer writes straight into the slice, up-sampled to the block's size as
+            // it stores (the branches at a coarser scale); the ones before it through
+            // temporaries.
             let mut t: Option<Act> = None;
             for (i, &(l, name)) in layers.iter().enumerate() {
                 let input = t.as_ref().map_or(x, |a| a.view());
-                let last = i + 1 == layers.len();
-                if last && l.out_hw(input.h, input.w) == (h, w) {
-                    l.forward_into(input, cat, off);
+                if i + 1 == layers.len() {
+                    let (oh, ow) = l.out_hw(input.h, input.w);
+                    if oh <= h && ow <= w {
+                        l.forward_into_resized(input, cat, off, (h, w));
+                        mark(name, "conv+resize");
+                    } else {
+                        let next = l.forward(input, pool);
+                        mark(name, "conv");
+                        let ldc = cat.c;
+                        resize_into(next.view(), h, w, &mut cat.data, ldc, off);
+                        mark(name, "resize");
+                        pool.give_act(next);
+                    }
+                } else {
+                    let next = l.forward(input, pool);
                     mark(name, "conv");
-                    if let Some(t) = t {
+                    if let Some(t) = t.replace(next) {
                         pool.give_act(t);
                     }
-                    return;
-                }
-                let next = l.forward(input, pool);
-                mark(name, "conv");
-                if let Some(t) = t.replace(next) {
-                    pool.give_act(t);
+                    continue;
                 }
             }
-            let (t, name) = (t.expect("at least one layer"), layers[layers.len() - 1].1);
-            let ldc = cat.c;
-            resize_into(t.view(), h, w, &mut cat.data, ldc, off);
-            mark(name, "resize");
-            pool.give_act(t);
+            if let Some(t) = t {
+                pool.give_act(t);
+            }
         };
         branch_into(&[(&self.b2, names[1])], x2, &mut cat, b);
         match &self.b4b {
