@@ -430,6 +430,51 @@ impl ConvLayer {
         Some(ConvLayer { cin, cout, k, stride: conv.stride[0], pad, w: Panel::new(&w, k * k * cin, cout).with_bias(&bias) })
     }
 
+    /// The convolution of a channels-first input `[cin, h, w]` that is mostly zeros — the lidar
+    /// occupancy, ~1.5 % of whose voxels are set on the compact preset — into channels `off ..
+    /// off + cout` of `dst` (`[oh, ow, ldc]`), bias added and, when `relu`, ReLU applied: each
+    /// output pixel starts at the bias and every input value other than +0.0 adds its value times
+    /// the weights of each tap that reaches an output pixel (at most 4 for a 3×3 stride-2 kernel).
+    /// The same sums as [`Self::forward_into`] in another order, without converting the input to
+    /// channels-last or multiplying its zeros: the zero 16-value runs of each input row are
+    /// skipped by one OR of their bits. Output rows are split across the threads; each thread
+    /// reads the input rows its rows reach.
+    pub fn forward_sparse_chw(&self, data: &[f32], chw: [usize; 3], dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
+        let [c, h, w] = chw;
+        assert_eq!(c, self.cin, "conv: input has {c} channels, the layer takes {}", self.cin);
+        assert_eq!(data.len(), c * h * w, "conv: CHW input of {} floats for [{c}, {h}, {w}]", data.len());
+        let (oh, ow) = self.out_hw(h, w);
+        let n = self.cout;
+        assert!(off + n <= ldc && dst.len() >= oh * ow * ldc, "conv: destination too small");
+        if oh * ow == 0 {
+            return;
+        }
+        assert!(self.k <= MAX_TAPS, "conv: the sparse path takes kernels up to {MAX_TAPS} wide, not {}", self.k);
+        let threads = rayon::current_num_threads().max(1);
+        let rows = oh.div_ceil(threads).max(1);
+        // Which (tap, output index) pairs each input row and column reaches, once (no divisions
+        // per value): input index i is reached by tap t of output o when o·stride + t − pad = i.
+        let taps = |len: usize, out: usize| -> Vec<Taps> {
+            (0..len)
+                .map(|i| {
+                    let mut t = Taps::default();
+                    for tap in 0..self.k {
+                        let q = i + self.pad;
+                        if q >= tap && (q - tap) % self.stride == 0 && (q - tap) / self.stride < out {
+                            t.pairs[t.n] = (tap as u32, ((q - tap) / self.stride) as u32);
+                            t.n += 1;
+                        }
+                    }
+                    t
+                })
+                .collect()
+        };
+        let (ytaps, xtaps) = (taps(h, oh), taps(w, ow));
+        dst[..oh * ow * ldc].par_chunks_mut(rows * ow * ldc).enumerate().for_each(|(t, tile)| {
+            pulp::Arch::new().dispatch(SparseTile { conv: self, data, chw, tile, oy0: t * rows, ldc, off, relu, ytaps: &ytaps, xtaps: &xtaps });
+        });
+    }
+
     /// Output size for an `[h, w]` input.
     pub fn out_hw(&self, h: usize, w: usize) -> (usize, usize) {
         ((h + 2 * self.pad - self.k) / self.stride + 1, (w + 2 * self.pad - self.k) / self.stride + 1)
@@ -617,6 +662,87 @@ impl ConvLayer {
     }
 }
 
+/// Kernel side the sparse path takes at most.
+const MAX_TAPS: usize = 7;
+
+/// The (tap, output index) pairs that read one input index.
+#[derive(Debug, Clone, Copy, Default)]
+struct Taps {
+    n: usize,
+    pairs: [(u32, u32); MAX_TAPS],
+}
+
+/// One thread's output rows of [`ConvLayer::forward_sparse_chw`], compiled for the SIMD level
+/// `pulp` finds (the weight rows' multiply-adds vectorize).
+struct SparseTile<'a> {
+    ytaps: &'a [Taps],
+    xtaps: &'a [Taps],
+    conv: &'a ConvLayer,
+    data: &'a [f32],
+    chw: [usize; 3],
+    tile: &'a mut [f32],
+    oy0: usize,
+    ldc: usize,
+    off: usize,
+    relu: bool,
+}
+
+impl pulp::WithSimd for SparseTile<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let SparseTile { conv, data, chw: [c, h, w], tile, oy0, ldc, off, relu, ytaps, xtaps } = self;
+        let (k, s, p, n) = (conv.k, conv.stride, conv.pad, conv.cout);
+        let ow = conv.out_hw(h, w).1;
+        let r = tile.len() / (ow * ldc);
+        for px in tile.chunks_exact_mut(ldc) {
+            px[off..off + n].copy_from_slice(conv.w.bias());
+        }
+        // Input rows iy reach output rows oy with oy·s + ky − p = iy for some ky < k.
+        let iy_lo = (oy0 * s).saturating_sub(p);
+        let iy_hi = ((oy0 + r - 1) * s + k - 1).saturating_sub(p).min(h - 1);
+        const RUN: usize = 16;
+        for ci in 0..c {
+            for iy in iy_lo..=iy_hi {
+                let row = &data[(ci * h + iy) * w..(ci * h + iy + 1) * w];
+                for (bi, run) in row.chunks(RUN).enumerate() {
+                    if run.iter().fold(0u32, |acc, v| acc | v.to_bits()) == 0 {
+                        continue;
+                    }
+                    for (j, &v) in run.iter().enumerate() {
+                        if v.to_bits() == 0 {
+                            continue;
+                        }
+                        let ix = bi * RUN + j;
+                        let (yt, xt) = (&ytaps[iy], &xtaps[ix]);
+                        for &(ky, oy) in &yt.pairs[..yt.n] {
+                            let oy = oy as usize;
+                            if oy < oy0 || oy >= oy0 + r {
+                                continue;
+                            }
+                            for &(kx, ox) in &xt.pairs[..xt.n] {
+                                let wrow = conv.w.row((ky as usize * k + kx as usize) * c + ci);
+                                let at = ((oy - oy0) * ow + ox as usize) * ldc + off;
+                                for (d, wv) in tile[at..at + n].iter_mut().zip(wrow) {
+                                    *d += v * *wv;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if relu {
+            for px in tile.chunks_exact_mut(ldc) {
+                for v in &mut px[off..off + n] {
+                    *v = if *v > 0.0 { *v } else { 0.0 };
+                }
+            }
+        }
+    }
+}
+
 /// Input row `iy` of `x` (zeros when it lies in the padding) into `srow`, a slab row of `x.c`
 /// channels a pixel: one zero pixel, the row's `w` pixels, then zero pixels to the end (one, or
 /// two when the slab's width was rounded up to an even count).
@@ -747,6 +873,43 @@ mod tests {
             layer.forward_into_resized(x.view(), &mut got, ldc, 1, true, (dh, dw));
             assert_eq!(got, want, "({cin},{cout},{k},{s}) {h}×{w} → {dh}×{dw}");
             assert!(got.iter().any(|v| *v > 0.0), "a zero output tests nothing");
+        }
+    }
+
+    /// The sparse channels-first path equals the dense one within float rounding (the same sums
+    /// in another order): on an occupancy-like input (1–2 % ones), on a dense random one with
+    /// negative values, a −0.0 and odd sizes, for 3×3 stride 2 (the lidar stem) and stride 1, into
+    /// a channel slice whose other channels stay untouched.
+    #[test]
+    fn sparse_input_convolution_equals_the_dense_one() {
+        let d = Device::flex();
+        for &(cin, cout, s, h, w, density) in &[(30, 32, 2, 40, 38, 0.015f32), (6, 16, 2, 17, 23, 1.0), (5, 8, 1, 13, 11, 0.05), (3, 24, 1, 9, 40, 1.0)] {
+            let conv = Conv2dConfig::new([cin, cout], [3, 3]).with_stride([s, s]).with_padding(PaddingConfig2d::Explicit(1, 1, 1, 1)).init(&d);
+            let layer = ConvLayer::from_burn(&conv).unwrap();
+            let noise = rand(cin * h * w, (cin * 5 + h) as u64);
+            let mut input: Vec<f32> = if density < 1.0 {
+                noise.iter().map(|v| if (*v + 1.0) * 0.5 < density { 1.0 } else { 0.0 }).collect()
+            } else {
+                noise.clone()
+            };
+            input[7] = -0.0;
+            let (oh, ow) = layer.out_hw(h, w);
+            let ldc = cout + 3;
+            let mut want = vec![-5.0f32; oh * ow * ldc];
+            layer.forward_into(Act::from_chw(&input, cin, h, w).view(), &mut want, ldc, 2, true);
+            let mut got = vec![-5.0f32; oh * ow * ldc];
+            layer.forward_sparse_chw(&input, [cin, h, w], &mut got, ldc, 2, true);
+            for px in 0..oh * ow {
+                for ch in 0..ldc {
+                    let (g, e) = (got[px * ldc + ch], want[px * ldc + ch]);
+                    if ch < 2 || ch >= cout + 2 {
+                        assert_eq!(g, -5.0, "channel {ch} outside the slice written");
+                    } else {
+                        assert!((g - e).abs() <= 1e-5 * (1.0 + e.abs()), "({cin},{cout},s{s}) pixel {px} channel {ch}: {g} vs {e}");
+                    }
+                }
+            }
+            assert!(want.iter().any(|v| *v > 0.0), "a zero output tests nothing");
         }
     }
 

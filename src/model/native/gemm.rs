@@ -42,6 +42,16 @@ impl Panel {
         Panel { k, n, ld, data, bias: vec![0.0; ld] }
     }
 
+    /// Row `p` (`n` floats).
+    pub(crate) fn row(&self, p: usize) -> &[f32] {
+        &self.data[p * self.ld..p * self.ld + self.n]
+    }
+
+    /// The bias (`n` floats).
+    pub(crate) fn bias(&self) -> &[f32] {
+        &self.bias[..self.n]
+    }
+
     /// The same panel with bias `bias` (`[n]`), which [`Epilogue::Bias`] adds.
     pub(crate) fn with_bias(mut self, bias: &[f32]) -> Panel {
         assert_eq!(bias.len(), self.n, "panel bias of {} for {} columns", bias.len(), self.n);

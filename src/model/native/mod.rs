@@ -324,15 +324,18 @@ impl NativeDense {
     pub fn forward_marked(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: Option<&Act>, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
         let pool = &self.pool;
         let chw = |data: &[f32], [c, h, w]: [usize; 3]| Act::from_chw_in(data, c, h, w, pool.take(c * h * w));
-        let (xl, xm) = (chw(lidar, lidar_chw), chw(map, map_chw));
+        // The lidar occupancy goes into the first lidar stem as it is (channels-first, mostly
+        // zeros: `ConvLayer::forward_sparse_chw`); only the map is converted.
+        let xm = chw(map, map_chw);
         mark("input", "to_channels_last");
         let r = if radar.is_some() { self.radar_channels } else { 0 };
         let (l1c, m1c) = (self.lidar[0].conv.cout, self.map[0].conv.cout);
         // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
-        let (h1, w1) = self.lidar[0].out_hw(xl.h, xl.w);
+        let (h1, w1) = self.lidar[0].out_hw(lidar_chw[1], lidar_chw[2]);
         let mut x1 = pool.act(h1, w1, l1c + m1c + r); // every channel written below
-        self.lidar[0].forward_into(xl.view(), &mut x1, 0);
-        mark("lidar_stem1", "conv");
+        let ldc1 = x1.c;
+        self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
+        mark("lidar_stem1", "sparse_conv");
         self.map[0].forward_into(xm.view(), &mut x1, l1c);
         mark("map_stem1", "conv");
         if let Some(ra) = radar {
@@ -344,7 +347,6 @@ impl NativeDense {
         let x2 = self.next_scale(1, &x1, r, mark);
         let x3 = self.next_scale(2, &x2, r, mark);
         let give = |a: Act| pool.give_act(a);
-        give(xl);
         give(xm);
         let b1 = self.block1.forward(x1.view(), x2.view(), x3.view(), pool, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], mark);
         [x1, x2, x3].into_iter().for_each(give);
