@@ -87,7 +87,7 @@ impl RadarSlots {
     }
 
     /// Adds the slot of frame `b`, sweep `sweep`, cell `cell = row · Wr + col` with its unscaled
-    /// edge features.
+    /// edge features (exactly `RADAR_FEATURE_DIM` of them).
     pub fn push(&mut self, b: usize, sweep: usize, cell: usize, features: &[f32]) {
         let flat = b * self.height * self.width + cell;
         if self.active_of[flat] < 0 {
@@ -95,7 +95,9 @@ impl RadarSlots {
             self.cells.push(flat as i64);
         }
         self.cell[sweep].push(self.active_of[flat] as i64);
-        self.feats[sweep].extend(features.iter().zip(RADAR_FEATURE_SCALE).map(|(v, s)| v * s));
+        // As one fixed-size row (a few vector operations, not an iterator over 7 floats).
+        let f: &[f32; RADAR_FEATURE_DIM] = features.try_into().expect("one slot's edge features");
+        self.feats[sweep].extend_from_slice(&std::array::from_fn::<f32, RADAR_FEATURE_DIM, _>(|i| f[i] * RADAR_FEATURE_SCALE[i]));
     }
 
     /// Adds slot `slot` of frame `b`, a flat index into the graph's `[M, Hr, Wr, K]` layout with
@@ -206,10 +208,10 @@ pub fn radar_slots_into(inputs: &[&BevInputs], slots: &mut RadarSlots) -> bool {
             let feats = &i.radar.features.data;
             for (m, (sweep, sweep_feats)) in i.radar.index.data.chunks(per_sweep).zip(feats.chunks(per_sweep * RADAR_FEATURE_DIM)).enumerate() {
                 slots.reserve(m, sweep.iter().filter(|&&j| j >= 0).count());
-                for (q, &j) in sweep.iter().enumerate() {
+                for ((q, &j), f) in sweep.iter().enumerate().zip(sweep_feats.chunks_exact(RADAR_FEATURE_DIM)) {
                     if j >= 0 {
                         let cell = if k == 1 { q } else { q / k };
-                        slots.push(bi, m, cell, &sweep_feats[q * RADAR_FEATURE_DIM..(q + 1) * RADAR_FEATURE_DIM]);
+                        slots.push(bi, m, cell, f);
                     }
                 }
             }
