@@ -54,12 +54,9 @@ pub struct NativeRadar {
     background: Vec<f32>,
     /// The output's buffer, reused from one frame to the next.
     pool: Pool,
-    /// Each slot's contribution to its cell's temporal pre-activation `[S, T]`, kept from one
-    /// frame to the next.
-    contrib: Kept<Vec<f32>>,
-    /// Each active cell's slots: the start of its run in the list `[U + 1]`, the list of global
-    /// slot numbers `[S]`, and a cursor per cell while filling it; kept.
-    by_cell: Kept<(Vec<u32>, Vec<u32>, Vec<u32>)>,
+    /// Per thread's part of the slots, the sums of its slots' contributions to each active
+    /// cell's temporal pre-activation `[U, T]`, kept from one frame to the next.
+    accs: Kept<Vec<Vec<f32>>>,
     /// The active cells' outputs `[U, R]`, kept.
     fused: Kept<Vec<f32>>,
 }
@@ -93,7 +90,7 @@ impl NativeRadar {
         let background = t2.forward(&t1.forward(&vec![0.0; t1.d_in], 1, true), 1, false);
         let folded = layers.iter().enumerate().map(|(i, (_, l2))| fold(l2, &t1.w[i * c * t..(i + 1) * c * t], t)).collect();
         let spatial = layers.into_iter().map(|(l1, _)| l1).collect();
-        Some(NativeRadar { spatial, folded, t1_bias: t1.b, t2, background, pool: Pool::default(), contrib: Default::default(), by_cell: Default::default(), fused: Default::default() })
+        Some(NativeRadar { spatial, folded, t1_bias: t1.b, t2, background, pool: Pool::default(), accs: Default::default(), fused: Default::default() })
     }
 
     /// Output channels R.
@@ -113,9 +110,9 @@ impl NativeRadar {
     }
 
     /// [`Self::forward`] calling `mark("radar_module", step)` as each step ends (the background
-    /// fill, the spatial MLPs with the folded products, the index of each cell's slots
-    /// (`cell_sums`), the per-cell sums with the temporal MLP's last layer (`temporal_mlp`), the
-    /// scatter), for per-step timing; the same computation.
+    /// fill, the spatial MLPs with the folded products summed per cell, the temporal MLP's
+    /// ReLU and last layer (`temporal_mlp`), the scatter), for per-step timing; the same
+    /// computation.
     pub fn forward_marked(&self, slots: &RadarSlots, mark: &mut dyn FnMut(&'static str, &'static str)) -> Option<Act> {
         let (batch, h, w) = slots.grid();
         let ms = self.spatial.len();
@@ -141,24 +138,41 @@ impl NativeRadar {
         if u == 0 {
             return Some(out);
         }
-        // Spatial: every slot's hidden row and its folded contribution, in even chunks of the
-        // slots of all sweeps (sweep-major, slot order), the chunks in parallel.
+        // Spatial: every slot's hidden row and its folded contribution, the slots of all sweeps
+        // (sweep-major, slot order) in one contiguous part per thread, each part in chunks; each
+        // chunk's contributions are added at once into the part's own `[U, T]` pre-activation
+        // buffer (≈ 0.5 MB on the compact preset: it stays in the thread's L2, where a `[S, T]`
+        // buffer of every slot's row, gathered per cell afterwards, was a scattered read of
+        // 1.8 MB).
         let total: usize = (0..ms).map(|m| slots.sweep(m).1.len()).sum();
-        let mut contrib = self.contrib.take();
-        fit(&mut contrib, total * t);
-        contrib.par_chunks_mut(SLOTS_PER_CHUNK * t).enumerate().for_each(|(ci, dst)| {
-            let (mut g, end) = (ci * SLOTS_PER_CHUNK, ci * SLOTS_PER_CHUNK + dst.len() / t);
-            let mut first = 0; // the sweep's first slot in the global order
-            with_thread_kept(&HIDDEN, |hidden| {
+        let parts = rayon::current_num_threads().clamp(1, total.div_ceil(SLOTS_PER_CHUNK).max(1));
+        let per_part = total.div_ceil(parts);
+        let mut accs = self.accs.take();
+        accs.resize_with(parts, Vec::new);
+        accs.par_iter_mut().enumerate().for_each(|(pi, acc)| {
+            fit(acc, u * t);
+            acc.fill(0.0);
+            let (part_lo, part_hi) = (pi * per_part, ((pi + 1) * per_part).min(total));
+            with_thread_kept(&HIDDEN, |buf| {
+                let (mut g, mut first) = (part_lo, 0); // g: next slot, first: the sweep's first slot
                 for m in 0..ms {
                     let (f, cell) = slots.sweep(m);
                     let last = first + cell.len();
-                    if g < last && g < end {
-                        let (lo, hi) = (g - first, end.min(last) - first);
+                    while g < last && g < part_hi {
+                        let (lo, hi) = (g - first, (g + SLOTS_PER_CHUNK).min(last).min(part_hi) - first);
                         let n = hi - lo;
-                        self.spatial[m].forward_into(&f[lo * d_in..hi * d_in], n, true, hidden);
-                        let o = g - ci * SLOTS_PER_CHUNK;
-                        self.folded[m].forward_to(hidden, n, false, &mut dst[o * t..(o + n) * t]);
+                        // [n, H] hidden rows, then [n, T] contributions, in the thread's buffer.
+                        let hd = self.spatial[m].d_out;
+                        fit(buf, n * (hd + t));
+                        let (hidden, contrib) = buf.split_at_mut(n * hd);
+                        self.spatial[m].forward_to(&f[lo * d_in..hi * d_in], n, true, hidden);
+                        self.folded[m].forward_to(hidden, n, false, &mut contrib[..n * t]);
+                        for (row, &a) in contrib.chunks_exact(t).zip(&cell[lo..hi]) {
+                            let dst = &mut acc[a as usize * t..(a as usize + 1) * t];
+                            for (d, v) in dst.iter_mut().zip(row) {
+                                *d += *v;
+                            }
+                        }
                         g += n;
                     }
                     first = last;
@@ -166,46 +180,19 @@ impl NativeRadar {
             });
         });
         mark("radar_module", "spatial_mlps");
-        // Each active cell's slots, sweep-major in slot order: a compressed row index over the
-        // global slot order (two serial passes over the slots' cell rows).
-        let mut by_cell = self.by_cell.take();
-        let (start, list, next) = &mut by_cell;
-        start.clear();
-        start.resize(u + 1, 0);
-        for m in 0..ms {
-            for &a in slots.sweep(m).1 {
-                start[a as usize + 1] += 1;
-            }
-        }
-        for i in 0..u {
-            start[i + 1] += start[i];
-        }
-        next.clear();
-        next.extend_from_slice(&start[..u]);
-        list.clear();
-        list.resize(total, 0);
-        let mut g = 0u32;
-        for m in 0..ms {
-            for &a in slots.sweep(m).1 {
-                let p = &mut next[a as usize];
-                list[*p as usize] = g;
-                *p += 1;
-                g += 1;
-            }
-        }
-        mark("radar_module", "cell_sums");
-        // Per chunk of active cells, in parallel: each cell's pre-activation (T1's bias plus its
-        // slots' contributions, in that order), its ReLU, and T2, into the kept output.
+        // Per chunk of active cells, in parallel: each cell's pre-activation (T1's bias plus the
+        // parts' sums), its ReLU, and T2, into the kept output.
         let mut fused = self.fused.take();
         fit(&mut fused, u * r);
+        let accs_ref = &accs;
         fused.par_chunks_mut(CELLS_PER_CHUNK * r).enumerate().for_each(|(ci, dst)| {
             let (c0, n) = (ci * CELLS_PER_CHUNK, dst.len() / r);
             with_thread_kept(&HIDDEN, |pre| {
                 fit(pre, n * t);
                 for (i, row) in pre.chunks_exact_mut(t).enumerate() {
                     row.copy_from_slice(&self.t1_bias);
-                    for &sl in &list[start[c0 + i] as usize..start[c0 + i + 1] as usize] {
-                        for (d, v) in row.iter_mut().zip(&contrib[sl as usize * t..][..t]) {
+                    for acc in accs_ref {
+                        for (d, v) in row.iter_mut().zip(&acc[(c0 + i) * t..(c0 + i + 1) * t]) {
                             *d += *v;
                         }
                     }
@@ -216,8 +203,7 @@ impl NativeRadar {
                 self.t2.forward_to(pre, n, false, dst);
             });
         });
-        self.by_cell.put(by_cell);
-        self.contrib.put(contrib);
+        self.accs.put(accs);
         mark("radar_module", "temporal_mlp");
         for (row, &flat) in fused.chunks_exact(r).zip(cells) {
             super::conv::copy_run(&mut out.data[flat as usize * r..][..r], row);
