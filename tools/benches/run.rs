@@ -142,6 +142,60 @@ fn bench(c: &mut Criterion) {
     }
     g.finish();
     println!("liranet_run_compact: radar on / off p50 ratio {:.3}; burn / native engine (radar on) {:.3}", summary[0] / summary[1], summary[2] / summary[0]);
+    interleaved(&root, &scene);
+}
+
+/// Radar on and radar off (native engine) run by turns, frame for frame (which of the two goes
+/// first alternating), so that a shared host's slow and fast minutes fall on both alike: the
+/// criterion groups above measure the variants one after the other, 13 s apart, and their p50
+/// ratio moved by ±0.1 between bench runs on this machine (BENCHMARKS.md). Prints each side's
+/// p50, their ratio and the median of the per-frame ratios; writes
+/// `target/criterion/liranet_run_compact/interleaved.json`.
+fn interleaved(root: &Path, scene: &Scene) {
+    const FRAMES: usize = 400;
+    let side = |radar: bool, file: &str| {
+        let mut cfg = Config::compact();
+        cfg.radar.enabled = radar;
+        cfg.cpu_engine = CpuEngine::Native;
+        Replayer::new(scene, cfg, root.join("models").join(file))
+    };
+    let mut sides = [side(true, "liranet-compact.safetensors"), side(false, "liranet-compact-radar-off.safetensors")];
+    let mut times = [Vec::with_capacity(FRAMES), Vec::with_capacity(FRAMES)];
+    let time = |rp: &mut Replayer<'_>| {
+        let t = rp.next_frame();
+        let t0 = Instant::now();
+        black_box(rp.pipeline.run(t).expect("run"));
+        t0.elapsed().as_secs_f64() * 1e3
+    };
+    for _ in 0..20 {
+        time(&mut sides[0]);
+        time(&mut sides[1]);
+    }
+    for i in 0..FRAMES {
+        let order = if i % 2 == 0 { [0, 1] } else { [1, 0] };
+        for s in order {
+            let dt = time(&mut sides[s]);
+            times[s].push(dt);
+        }
+    }
+    let mut per_frame: Vec<f64> = times[0].iter().zip(&times[1]).map(|(a, b)| a / b).collect();
+    per_frame.sort_by(f64::total_cmp);
+    let p = |v: &[f64], q: f64| {
+        let mut v = v.to_vec();
+        v.sort_by(f64::total_cmp);
+        percentile(&v, q)
+    };
+    let (on50, off50) = (p(&times[0], 0.5), p(&times[1], 0.5));
+    let (on99, off99) = (p(&times[0], 0.99), p(&times[1], 0.99));
+    let pf = percentile(&per_frame, 0.5);
+    println!("liranet_run_compact interleaved ({FRAMES} frames each, by turns): radar on p50 {on50:.2} ms (p99 {on99:.2}), radar off p50 {off50:.2} ms (p99 {off99:.2}); on / off p50 ratio {:.3}, median per-frame ratio {pf:.3}", on50 / off50);
+    let dir = root.join("target/criterion/liranet_run_compact");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("interleaved.json"),
+        format!("{{\"frames\": {FRAMES}, \"radar_on_p50_ms\": {on50}, \"radar_on_p99_ms\": {on99}, \"radar_off_p50_ms\": {off50}, \"radar_off_p99_ms\": {off99}, \"p50_ratio\": {}, \"median_per_frame_ratio\": {pf}}}\n", on50 / off50),
+    )
+    .unwrap();
 }
 
 criterion_group!(benches, bench);
