@@ -5,14 +5,16 @@
 //! Why: burn-flex makes every convolution's input contiguous NCHW, copies it to NHWC, runs im2col
 //! and a gemm and scatters the result back to NCHW — per layer (docs/PROFILE.md: the copies,
 //! im2col and allocations were half the forward). Here activations stay NHWC from the inputs to
-//! the outputs, the 3×3 stride-1 convolutions read a zero-padded slab of their input rows as a
-//! sliding window (no im2col; the strided ones tile their im2col so that each tile is packed by
-//! the gemm while still in cache), bias and ReLU run in the tile's own pass, the activation
-//! buffers come from a [`Pool`] that the previous forward gave them back to, the branches of
-//! each concatenation write straight into their channel slice, and nearest up-sampling writes
-//! into its slice too. The gemm is
-//! `matrixmultiply`'s (through nalgebra's strided views: no `unsafe` here), rows split across
-//! rayon's threads.
+//! the outputs; the first lidar stem reads the channels-first occupancy as it is, value by value
+//! over its set voxels ([`ConvLayer::forward_sparse_chw`]); the other 3×3 convolutions read a
+//! zero-padded slab of their input rows as a sliding window (no im2col), the rest tile their
+//! im2col so that each tile is still in cache for the product; the product (`gemm.rs`) reads
+//! its left operand where it lies (no packing), applies bias and ReLU as it stores, and writes
+//! straight into a channel slice of its destination — up-sampled, for a block's coarser
+//! branches — so the concatenations and the nearest up-samplings of the blocks cost no pass of
+//! their own. The activation buffers come from a [`Pool`] that the previous forward gave them
+//! back to. SIMD through `pulp` (runtime dispatch), no `unsafe` here; rows split across rayon's
+//! threads.
 //!
 //! The trajectory header runs here too ([`NativeHeader`]): rotated bilinear crops of the
 //! channels-last features, the crops' convolutions, the linear layers as gemms.
