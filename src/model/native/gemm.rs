@@ -113,9 +113,17 @@ pub(crate) enum Epilogue {
 /// `C = A · B[p0 .. p0 + K]` over `m` rows, stored through `out` as `epilogue` says: `B`'s rows
 /// `p0 ..` in the order of `lhs`'s runs. Single-threaded: callers split the rows across threads.
 pub(crate) fn product(m: usize, lhs: Lhs<'_>, b: &Panel, p0: usize, out: Out<'_>, epilogue: Epilogue) {
+    if let Some(p) = Product::new(m, lhs, b, p0, out, epilogue) {
+        pulp::Arch::new().dispatch(p);
+    }
+}
+
+impl<'a> Product<'a> {
+    /// The product's shape checked against its buffers (`None`: nothing to compute).
+    fn new(m: usize, lhs: Lhs<'a>, b: &'a Panel, p0: usize, out: Out<'a>, epilogue: Epilogue) -> Option<Product<'a>> {
     let n = b.n;
     if m == 0 || n == 0 {
-        return;
+        return None;
     }
     let Lhs { a, lda, segments, k } = lhs;
     let segments = if k == 0 { &[][..] } else { segments };
@@ -138,7 +146,8 @@ pub(crate) fn product(m: usize, lhs: Lhs<'_>, b: &Panel, p0: usize, out: Out<'_>
     }
     let b_rows = &b.data[p0 * b.ld..(p0 + kt) * b.ld];
     let shape = Shape { m, k, segments, a, lda, b: b_rows, ldb: b.ld, n, bias: &b.bias, epilogue, ldc: out.ldc, off: out.off, period: out.period, valid: out.valid, up: out.up };
-    pulp::Arch::new().dispatch(Product { shape, c: out.c });
+    Some(Product { shape, c: out.c })
+    }
 }
 
 /// `c[i·ldc + j] = Σ_p a[i·lda + p] · b[p0 + p, j]` for `i < m`, `j < b.n`, `p < k`: rows `p0 ..
@@ -408,5 +417,67 @@ mod tests {
         // Row 6 (x0 = 6): 6 + 70 + 0.5 = 76.5 and 12 + 140 − 100 = 52; row 0: 10.5 and 0 (ReLU).
         assert_eq!(&c[1..3], &[10.5, 0.0]);
         assert_eq!(&c[5 * 4 + 1..5 * 4 + 3], &[76.5, 52.0]);
+    }
+
+    /// Every SIMD level this machine has — the scalar fallback, AVX2 + FMA (8 lanes: 3-vector
+    /// panels, 4- to 8-row blocks), AVX-512 (16 lanes) — against the triple loop, with the bias,
+    /// the ReLU, the pad-dropping row map and an up-sampled store, for column counts across the
+    /// lane boundaries: a CI machine without AVX-512 runs the AVX2 kernel, which the dispatch
+    /// alone would never test here.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn every_simd_level_equals_the_triple_loop() {
+        use pulp::Simd;
+        for &(rows, period, valid, k, n) in &[(3, 9, 7, 13, 24), (4, 6, 6, 5, 7), (2, 11, 10, 40, 48), (5, 4, 3, 3, 33), (1, 13, 13, 17, 64), (3, 5, 5, 8, 4)] {
+            let m = (rows - 1) * period + valid;
+            let a: Vec<f32> = (0..m * k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
+            let bw: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+            let bias: Vec<f32> = (0..n).map(|j| j as f32 * 0.1 - 1.0).collect();
+            let panel = Panel::new(&bw, k, n).with_bias(&bias);
+            let want = naive(m, k, n, &a, k, &bw);
+            // Each output row doubled in both directions (a ×2 nearest up-sampling).
+            let up_rows: Vec<(u32, u32)> = (0..rows as u32).map(|y| (2 * y, 2 * y + 2)).collect();
+            let up_cols: Vec<(u32, u32)> = (0..valid as u32).map(|x| (2 * x, 2 * x + 2)).collect();
+            let (ldc, off) = (n + 3, 2);
+            let run = |level: &str, up: bool, c: &mut Vec<f32>| {
+                let out = Out { c, ldc, off, period, valid, up: up.then_some(Up { rows: &up_rows, row_base: 0, cols: &up_cols, width: 2 * valid }) };
+                let p = Product::new(m, Lhs { a: &a, lda: k, segments: &[0], k }, &panel, 0, out, Epilogue::Bias { relu: true }).expect("work to do");
+                match level {
+                    "scalar" => Simd::vectorize(pulp::Scalar, p),
+                    "avx2" => Simd::vectorize(pulp::x86::V3::try_new().expect("checked"), p),
+                    _ => Simd::vectorize(pulp::x86::V4::try_new().expect("checked"), p),
+                }
+            };
+            let mut levels = vec!["scalar"];
+            if pulp::x86::V3::try_new().is_some() {
+                levels.push("avx2");
+            }
+            if pulp::x86::V4::try_new().is_some() {
+                levels.push("avx512");
+            }
+            for level in levels {
+                for up in [false, true] {
+                    let scale = if up { 2 } else { 1 };
+                    let mut c = vec![-9.0f32; rows * scale * valid * scale * ldc];
+                    run(level, up, &mut c);
+                    for i in 0..m {
+                        let (y, x) = (i / period, i % period);
+                        if x >= valid {
+                            continue;
+                        }
+                        for (dy, dx) in [(0, 0), (0, 1), (1, 0), (1, 1)].into_iter().take(if up { 4 } else { 1 }) {
+                            let px = (y * scale + dy) * valid * scale + x * scale + dx;
+                            for j in 0..n {
+                                let w = (want[i * n + j] + bias[j] as f64).max(0.0);
+                                let g = c[px * ldc + off + j] as f64;
+                                assert!((g - w).abs() <= 1e-5 * (1.0 + w.abs()) * (k as f64).sqrt(), "{level} up {up} ({rows},{period},{valid},{k},{n}) row {i} col {j}: {g} vs {w}");
+                            }
+                            assert_eq!(&c[px * ldc..px * ldc + off], &[-9.0, -9.0], "{level}: channels before the slice written");
+                            assert_eq!(c[px * ldc + off + n], -9.0, "{level}: a channel after the slice written");
+                        }
+                    }
+                }
+            }
+        }
     }
 }
