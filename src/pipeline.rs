@@ -437,7 +437,7 @@ impl Pipeline {
             return Err(Error::NoModel("this context was created without weights; pass a weights file to liranet_context_create".into()));
         };
         let (snap, ticket) = self.snapshot_recorded(t_ref, true);
-        let out = snap.and_then(|s| self.build(t_ref, s)).and_then(|inputs| self.infer(&model, t_ref, inputs));
+        let out = snap.and_then(|s| self.build(t_ref, s, false)).and_then(|inputs| self.infer(&model, t_ref, inputs));
         if let Some((sink, seq)) = ticket {
             let msg;
             let outcome = match &out {
@@ -511,13 +511,14 @@ impl Pipeline {
         spare.give_f32s(inputs.lidar.data);
         spare.give_i32s(inputs.radar.index.data);
         spare.give_f32s(inputs.radar.features.data);
+        spare.give_pairs(inputs.radar.pairs);
         spare.give_f32s(inputs.map.data);
     }
 
     /// Builds the network inputs for reference time `t_ref` (µs).
     pub fn inputs(&self, t_ref: i64) -> Result<BevInputs> {
         let (snap, _) = self.snapshot_recorded(t_ref, false);
-        self.build(t_ref, snap?)
+        self.build(t_ref, snap?, true)
     }
 
     /// Takes the buffers' snapshot for `t_ref`; while recording, under the ordering lock, with the
@@ -582,7 +583,9 @@ impl Pipeline {
     }
 
     /// Motion compensation and features from a snapshot.
-    fn build(&self, t_ref: i64, s: Snapshot) -> Result<BevInputs> {
+    /// Motion compensation and features on a snapshot; the radar graph's dense tensors only
+    /// when `dense_radar` (the network reads its sparse pairs).
+    fn build(&self, t_ref: i64, s: Snapshot, dense_radar: bool) -> Result<BevInputs> {
         let cfg = &self.cfg;
         let Snapshot { poses, reference, slots, ref_sweep, radar_frames, radars_known, map, t0 } = s;
         let m = radar_frames.len();
@@ -618,21 +621,29 @@ impl Pipeline {
         // rayon's workers, and one waiting inside them may start another run's join.
         let d = cfg.dims();
         let (index_len, features_len) = radar::graph_tensor_sizes(cfg, radar_sweeps.len());
-        let (occ_buf, index_buf, features_buf, map_buf) = {
+        let (occ_buf, index_buf, features_buf, pairs_buf, map_buf) = {
             let mut spare = lock(&self.spare);
             let occ_len = lidar_slots.len() * d.z_bins * d.height * d.width;
-            (spare.f32s(occ_len), spare.i32s(index_len), spare.f32s(features_len), spare.f32s(cfg.map.channels * d.height * d.width))
+            let (index_buf, features_buf) = if dense_radar { (spare.i32s(index_len), spare.f32s(features_len)) } else { (Vec::new(), Vec::new()) };
+            (spare.f32s(occ_len), index_buf, features_buf, spare.pairs(), spare.f32s(cfg.map.channels * d.height * d.width))
         };
         let mut occ = Tensor { shape: Vec::new(), data: occ_buf };
-        let (in_grid, (graph, map_t)) = rayon::join(
-            || lidar::voxelize_into(cfg, &lidar_slots, &mut occ),
+        let since = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
+        let ((in_grid, lidar_ms), ((graph, radar_graph_ms), (map_t, map_ms))) = rayon::join(
             || {
-                let g = radar::build_graph_in(cfg, &radar_sweeps, index_buf, features_buf);
+                let t = Instant::now();
+                (lidar::voxelize_into(cfg, &lidar_slots, &mut occ), since(t))
+            },
+            || {
+                let t = Instant::now();
+                let g = radar::build_graph_in(cfg, &radar_sweeps, index_buf, features_buf, pairs_buf, dense_radar);
+                let tg = since(t);
+                let t = Instant::now();
                 let mt = match &map {
                     Some(mp) => map::resample_in(cfg, mp, &reference, map_buf),
                     None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, map_buf),
                 };
-                (g, mt)
+                ((g, tg), (mt, since(t)))
             },
         );
         let t3 = Instant::now();
@@ -700,7 +711,7 @@ impl Pipeline {
                 radars,
                 pose_extrapolated_us,
                 degraded: flags,
-                timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2), features_ms: ms(t2, t3) },
+                timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2), features_ms: ms(t2, t3), lidar_ms, radar_graph_ms, map_ms },
             },
         })
     }

@@ -18,8 +18,15 @@ pub struct StageTimings {
     pub buffering_ms: f64,
     /// Motion compensation (pose interpolation, radar velocity compensation).
     pub motion_ms: f64,
-    /// Lidar voxelisation, radar graph and map resampling.
+    /// Lidar voxelisation, radar graph and map resampling (run side by side: this is the
+    /// step's wall time; the three below are each part's own).
     pub features_ms: f64,
+    /// Of the features step: the lidar voxelisation.
+    pub lidar_ms: f64,
+    /// Of the features step: the radar graph.
+    pub radar_graph_ms: f64,
+    /// Of the features step: the map resampling.
+    pub map_ms: f64,
 }
 
 /// Bits of [`InputsInfo::degraded`]: what was missing from a set of inputs (0: nothing).
@@ -145,6 +152,7 @@ impl<T: Clone> Tensor<T> {
 pub struct Spare {
     f32s: Vec<Vec<f32>>,
     i32s: Vec<Vec<i32>>,
+    pairs: Vec<radar::SweepPairs>,
 }
 
 /// Buffers of each type a [`Spare`] keeps at most.
@@ -182,6 +190,17 @@ impl Spare {
         if v.capacity() > 0 && self.i32s.len() < SPARE_BUFFERS {
             self.i32s.push(v);
         }
+    }
+
+    /// The radar graph's sparse lists of the last set of inputs handed back (empty when none):
+    /// for [`radar::build_graph_in`], which clears and refills them.
+    pub fn pairs(&mut self) -> Vec<radar::SweepPairs> {
+        std::mem::take(&mut self.pairs)
+    }
+
+    /// Keeps a graph's sparse lists for the next set of inputs.
+    pub fn give_pairs(&mut self, p: Vec<radar::SweepPairs>) {
+        self.pairs = p;
     }
 
     /// Buffers kept, f32 and i32.

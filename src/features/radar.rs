@@ -7,6 +7,10 @@
 //! - `points [N, 5]`: x, y, RCS, v_x, v_y in the reference frame; `point_sweep [N]` its sweep.
 //! - `index [M, Hr, Wr, K]` i32: the associated point's row in `points`, nearest first; −1 none.
 //! - `features [M, Hr, Wr, K, 7]` f32: `f_i ⊕ (x_i − x_j)` for each slot, zeros where index is −1.
+//! - `pairs`: the same associations sparse, per sweep the associated (cell, point) pairs in cell
+//!   order (nearest first within a cell) with their 7 features — what the network consumes. The
+//!   two dense tensors are a view of it, built only when asked for ([`build_graph_in`]'s `dense`:
+//!   `Pipeline::inputs` and the C ABI's input tensors do; a run does not).
 //!
 //! Association visits, for each point, only the cells within d of it, so the cost is
 //! `O(N · (2d+1)²)` rather than `O(cells · N)`. Equal distances keep the lower point index.
@@ -23,19 +27,68 @@ pub const RADAR_FEATURE_DIM: usize = 7;
 /// Width of the per-point feature vector: x, y, RCS, v_x, v_y.
 pub const RADAR_POINT_DIM: usize = 5;
 
-/// The radar graph tensors.
+/// One sweep's associations, sparse: slot `s` associates point `point[s]` (its row in the
+/// graph's `points`) with radar cell `cell[s] = row · Wr + col`, its edge features
+/// `features[7s .. 7s + 7]`. Slots are in cell order, nearest first within a cell (at most K per
+/// cell).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SweepPairs {
+    /// `[S]` cell of each slot.
+    pub cell: Vec<u32>,
+    /// `[S]` point of each slot (row in `points`).
+    pub point: Vec<i32>,
+    /// `[S, 7]` edge features `f_i ⊕ (x_i − x_j)`.
+    pub features: Vec<f32>,
+}
+
+impl SweepPairs {
+    /// Slots.
+    pub fn len(&self) -> usize {
+        self.cell.len()
+    }
+
+    /// True without slots.
+    pub fn is_empty(&self) -> bool {
+        self.cell.is_empty()
+    }
+
+    fn clear(&mut self) {
+        self.cell.clear();
+        self.point.clear();
+        self.features.clear();
+    }
+}
+
+/// The radar graph.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RadarGraph {
     /// `[N, 5]` point features.
     pub points: Tensor<f32>,
     /// `[N]` sweep of each point.
     pub point_sweep: Tensor<i32>,
-    /// `[M, Hr, Wr, K]` associated point indices, −1 for none.
+    /// `[M, Hr, Wr, K]` associated point indices, −1 for none (shape `[0]`, no data, when the
+    /// graph was built without its dense form).
     pub index: Tensor<i32>,
-    /// `[M, Hr, Wr, K, 7]` MLP inputs.
+    /// `[M, Hr, Wr, K, 7]` MLP inputs (shape `[0]` without the dense form).
     pub features: Tensor<f32>,
+    /// Per sweep (M entries), the associations sparse: what the network reads.
+    pub pairs: Vec<SweepPairs>,
+    /// The radar grid `(Hr, Wr)` the cells index.
+    pub grid: (usize, usize),
     /// Number of (cell, sweep) pairs with at least one associated point.
     pub cells_associated: usize,
+}
+
+impl RadarGraph {
+    /// Sweeps M (0 when radar is off).
+    pub fn sweeps(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// True when the dense `index` and `features` tensors were built.
+    pub fn has_dense(&self) -> bool {
+        self.index.shape.len() == 4
+    }
 }
 
 /// Centre of radar cell `(row, col)` in the reference frame, metres.
@@ -56,14 +109,15 @@ pub fn radius_sq(cfg: &Config) -> f32 {
     }
 }
 
-/// Builds the graph for the given sweeps (index 0 = the most recent).
+/// Builds the graph for the given sweeps (index 0 = the most recent), with its dense tensors.
 pub fn build_graph(cfg: &Config, sweeps: &[RadarSweepPoints]) -> RadarGraph {
-    build_graph_in(cfg, sweeps, Vec::new(), Vec::new())
+    build_graph_in(cfg, sweeps, Vec::new(), Vec::new(), Vec::new(), true)
 }
 
 thread_local! {
-    /// Each thread's per-cell slot distances of one sweep, kept between sweeps and runs.
-    static DIST: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// Each thread's per-cell slot distances and points of one sweep, kept between sweeps and
+    /// runs.
+    static SCRATCH: std::cell::RefCell<(Vec<f32>, Vec<i32>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
 /// The sizes of the graph's dense tensors for `sweeps` sweeps: `index` (i32) and `features`
@@ -74,9 +128,15 @@ pub fn graph_tensor_sizes(cfg: &Config, sweeps: usize) -> (usize, usize) {
     (slots, slots * RADAR_FEATURE_DIM)
 }
 
-/// [`build_graph`] with its dense tensors in the buffers `index_buf` and `features_buf` (from a
-/// [`crate::features::Spare`]: contents unspecified, grown when too small).
-pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<i32>, features_buf: Vec<f32>) -> RadarGraph {
+/// [`build_graph`] into buffers of an earlier graph (from a [`crate::features::Spare`]:
+/// `pairs` cleared and refilled, its lists' memory reused; `index_buf` and `features_buf`
+/// with unspecified contents, grown when too small), the dense tensors only when `dense`
+/// (without it they are left empty and their buffers dropped: hand none in).
+///
+/// Association visits, for each point, only the cells within d of it; each sweep's per-cell
+/// nearest-K lists live in the thread's scratch (`Hr · Wr · K` distances and points), and the
+/// associated cells are read out of it in cell order.
+pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<i32>, features_buf: Vec<f32>, mut pairs: Vec<SweepPairs>, dense: bool) -> RadarGraph {
     let d = cfg.dims();
     let (hr, wr) = (d.radar_height, d.radar_width);
     let k = cfg.radar.neighbors;
@@ -96,23 +156,30 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<
         }
         o += s.len();
     }
-    let mut index = Tensor::filled_in(&[m, hr, wr, k], -1i32, index_buf);
-    let mut features = Tensor::filled_in(&[m, hr, wr, k, RADAR_FEATURE_DIM], 0f32, features_buf);
+    // Cell centres by column and by row (the values `cell_centre` gives).
+    let cx: Vec<f32> = (0..wr).map(|c| cell_centre(cfg, 0, c).0).collect();
+    let cy: Vec<f32> = (0..hr).map(|r| cell_centre(cfg, r, 0).1).collect();
     let r2 = radius_sq(cfg);
     let r = r2.sqrt();
     let res = cfg.radar_resolution_m() as f32;
     let (x0, y0) = (cfg.lidar.x_min as f32, cfg.lidar.y_min as f32);
-    let assoc: Vec<usize> = index
-        .data
-        .par_chunks_mut((cells * k).max(1))
-        .zip(features.data.par_chunks_mut((cells * k * RADAR_FEATURE_DIM).max(1)))
+    pairs.resize_with(m, SweepPairs::default);
+    pairs.truncate(m);
+    let assoc: Vec<usize> = pairs
+        .par_iter_mut()
         .enumerate()
-        .map(|(si, (idx, feat))| {
+        .map(|(si, out)| {
+            out.clear();
             let s = &sweeps[si];
+            if s.is_empty() || cells == 0 {
+                return 0;
+            }
             // Taken out of the thread's slot (not borrowed: rayon may run another sweep here).
-            let mut dist = DIST.take();
+            let (mut dist, mut idx) = SCRATCH.take();
             dist.clear();
             dist.resize(cells * k, f32::INFINITY);
+            idx.clear();
+            idx.resize(cells * k, -1);
             for i in 0..s.len() {
                 let (px, py) = (s.x[i], s.y[i]);
                 let (c0, c1, r0, r1) = if r.is_finite() {
@@ -128,9 +195,9 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<
                     (0, wr - 1, 0, hr - 1)
                 };
                 for row in r0..=r1 {
+                    let dy = py - cy[row];
                     for col in c0..=c1 {
-                        let (cx, cy) = cell_centre(cfg, row, col);
-                        let (dx, dy) = (px - cx, py - cy);
+                        let dx = px - cx[col];
                         let d2 = dx * dx + dy * dy;
                         if d2 > r2 {
                             continue;
@@ -152,30 +219,44 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<
                     }
                 }
             }
-            DIST.set(dist);
-            // Fill the features and make indices global.
+            // The associated cells in cell order, their points nearest first, global indices.
             let off = offsets[si] as i32;
             let mut associated = 0;
-            for cell in 0..cells {
-                let (cx, cy) = cell_centre(cfg, cell / wr, cell % wr);
-                if idx[cell * k] >= 0 {
-                    associated += 1;
+            for (cell, list) in idx.chunks_exact(k).enumerate() {
+                if list[0] < 0 {
+                    continue;
                 }
-                for q in 0..k {
-                    let j = idx[cell * k + q];
-                    if j < 0 {
-                        continue;
-                    }
+                associated += 1;
+                let (ccx, ccy) = (cx[cell % wr], cy[cell / wr]);
+                for &j in list.iter().take_while(|&&j| j >= 0) {
                     let i = j as usize;
-                    let f = &mut feat[(cell * k + q) * RADAR_FEATURE_DIM..(cell * k + q + 1) * RADAR_FEATURE_DIM];
-                    f.copy_from_slice(&[s.x[i], s.y[i], s.rcs[i], s.vx[i], s.vy[i], s.x[i] - cx, s.y[i] - cy]);
-                    idx[cell * k + q] = j + off;
+                    out.cell.push(cell as u32);
+                    out.point.push(j + off);
+                    out.features.extend_from_slice(&[s.x[i], s.y[i], s.rcs[i], s.vx[i], s.vy[i], s.x[i] - ccx, s.y[i] - ccy]);
                 }
             }
+            SCRATCH.set((dist, idx));
             associated
         })
         .collect();
-    RadarGraph { points, point_sweep, index, features, cells_associated: assoc.iter().sum() }
+    let (index, features) = if dense {
+        let mut index = Tensor::filled_in(&[m, hr, wr, k], -1i32, index_buf);
+        let mut features = Tensor::filled_in(&[m, hr, wr, k, RADAR_FEATURE_DIM], 0f32, features_buf);
+        for (si, p) in pairs.iter().enumerate() {
+            let mut q = 0;
+            for s in 0..p.len() {
+                // Rank within the cell: slots of one cell are consecutive.
+                q = if s > 0 && p.cell[s] == p.cell[s - 1] { q + 1 } else { 0 };
+                let slot = (si * cells + p.cell[s] as usize) * k + q;
+                index.data[slot] = p.point[s];
+                features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM].copy_from_slice(&p.features[s * RADAR_FEATURE_DIM..(s + 1) * RADAR_FEATURE_DIM]);
+            }
+        }
+        (index, features)
+    } else {
+        (Tensor { shape: vec![0], data: Vec::new() }, Tensor { shape: vec![0], data: Vec::new() })
+    };
+    RadarGraph { points, point_sweep, index, features, pairs, grid: (hr, wr), cells_associated: assoc.iter().sum() }
 }
 
 #[cfg(test)]
@@ -251,6 +332,45 @@ mod tests {
             let sweeps: Vec<_> = (0..3).map(|i| random_sweep(&mut rng, 20 + i * 15, 14.0)).collect();
             let g = build_graph(&cfg, &sweeps);
             assert_eq!(g.index.data, brute_force(&cfg, &sweeps), "K={k} d={d:?}");
+        }
+    }
+
+    /// The sparse pairs are the dense tensors' associated slots, in scan order (sweep, cell,
+    /// rank), with the same points and features; a graph built without its dense form has the
+    /// same pairs, no dense data, and refills lists handed back from a larger frame.
+    #[test]
+    fn pairs_are_the_dense_slots_in_scan_order() {
+        let mut rng = Lcg(21);
+        for (k, d) in [(1, Some(3.0)), (3, Some(2.0)), (2, None)] {
+            let cfg = small_cfg(k, d);
+            let sweeps: Vec<_> = (0..4).map(|i| random_sweep(&mut rng, if i == 2 { 0 } else { 10 + i * 9 }, 12.0)).collect();
+            let g = build_graph(&cfg, &sweeps);
+            assert!(g.has_dense());
+            let dd = cfg.dims();
+            let cells = dd.radar_height * dd.radar_width;
+            assert_eq!((g.sweeps(), g.grid), (4, (dd.radar_height, dd.radar_width)));
+            let mut want: Vec<Vec<(u32, i32, Vec<f32>)>> = vec![Vec::new(); 4];
+            for (slot, &j) in g.index.data.iter().enumerate() {
+                if j >= 0 {
+                    let (m, cell) = (slot / (cells * k), (slot / k) % cells);
+                    want[m].push((cell as u32, j, g.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM].to_vec()));
+                }
+            }
+            assert!(want[2].is_empty() && want[0].len() > 10, "K={k} d={d:?}");
+            let mut associated = 0;
+            for (m, p) in g.pairs.iter().enumerate() {
+                let got: Vec<(u32, i32, Vec<f32>)> = (0..p.len()).map(|s| (p.cell[s], p.point[s], p.features[s * 7..(s + 1) * 7].to_vec())).collect();
+                assert_eq!(got, want[m], "sweep {m}, K={k} d={d:?}");
+                let mut c = p.cell.clone();
+                c.dedup();
+                associated += c.len();
+            }
+            assert_eq!(associated, g.cells_associated);
+            // Sparse only, into the lists of a larger frame's graph.
+            let big = build_graph(&cfg, &(0..6).map(|_| random_sweep(&mut rng, 40, 12.0)).collect::<Vec<_>>());
+            let sparse = build_graph_in(&cfg, &sweeps, Vec::new(), Vec::new(), big.pairs, false);
+            assert!(!sparse.has_dense() && sparse.index.data.is_empty() && sparse.features.data.is_empty());
+            assert_eq!((&sparse.pairs, &sparse.points, sparse.cells_associated), (&g.pairs, &g.points, g.cells_associated));
         }
     }
 

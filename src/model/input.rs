@@ -193,29 +193,24 @@ pub fn radar_slots(inputs: &[&BevInputs]) -> Option<RadarSlots> {
 }
 
 /// [`radar_slots`] into `slots` (reset first, its buffers reused); `false`, and `slots` left
-/// as it was, when the inputs carry no radar index.
+/// as it was, when the inputs carry no radar sweeps (radar off). Reads the graph's sparse
+/// pairs, sweep by sweep in their order (cell order, nearest first within a cell): the slots
+/// and active cells come out in the order of a scan of the dense `[M, Hr, Wr, K]` index.
 pub fn radar_slots_into(inputs: &[&BevInputs], slots: &mut RadarSlots) -> bool {
     let b = inputs.len();
-    let idx = &inputs[0].radar.index.shape; // [M, Hr, Wr, K]
-    (idx.len() == 4 && idx[0] > 0).then(|| {
-        let [ms, hr, wr, k] = [idx[0], idx[1], idx[2], idx[3]];
-        slots.reset(b, ms, hr, wr);
-        let per_sweep = (hr * wr * k).max(1);
-        for (bi, i) in inputs.iter().enumerate() {
-            // Sweep by sweep: its slots counted (room made once), then pushed.
-            // Each slot's cell from its position in the sweep (no division for one neighbour
-            // per cell, the compact preset's).
-            let feats = &i.radar.features.data;
-            for (m, (sweep, sweep_feats)) in i.radar.index.data.chunks(per_sweep).zip(feats.chunks(per_sweep * RADAR_FEATURE_DIM)).enumerate() {
-                slots.reserve(m, sweep.iter().filter(|&&j| j >= 0).count());
-                for ((q, &j), f) in sweep.iter().enumerate().zip(sweep_feats.chunks_exact(RADAR_FEATURE_DIM)) {
-                    if j >= 0 {
-                        let cell = if k == 1 { q } else { q / k };
-                        slots.push(bi, m, cell, f);
-                    }
-                }
+    let ms = inputs[0].radar.sweeps();
+    if ms == 0 {
+        return false;
+    }
+    let (hr, wr) = inputs[0].radar.grid;
+    slots.reset(b, ms, hr, wr);
+    for (bi, i) in inputs.iter().enumerate() {
+        for (m, p) in i.radar.pairs.iter().enumerate() {
+            slots.reserve(m, p.len());
+            for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(RADAR_FEATURE_DIM)) {
+                slots.push(bi, m, cell as usize, f);
             }
         }
-    })
-    .is_some()
+    }
+    true
 }

@@ -73,26 +73,32 @@ fn main() {
             }
         }
     };
-    let mut rows: Vec<[f64; 7]> = Vec::new();
+    let mut rows: Vec<[f64; 10]> = Vec::new();
     for i in 0..a.frames + 20 {
         let t = next(&mut p);
         let t0 = Instant::now();
         let out = p.run(t).expect("run");
         let dt = t0.elapsed().as_secs_f64() * 1e3;
         let (tm, st) = (out.timings, out.info.timings);
+        if i == 20 {
+            eprintln!("lidar points in the grid per slot {:?}, radar points per sweep {:?}, (sweep, cell) pairs associated {}", out.info.lidar_points_in_grid, out.info.radar_points_per_sweep, out.info.radar_cells_associated);
+        }
         if i >= 20 {
-            rows.push([dt, tm.buffering_ms, st.motion_ms, st.features_ms, tm.network_ms, tm.decode_ms, out.detections.len() as f64]);
+            rows.push([dt, tm.buffering_ms, st.motion_ms, st.features_ms, tm.network_ms, tm.decode_ms, out.detections.len() as f64, st.lidar_ms, st.radar_graph_ms, st.map_ms]);
         }
     }
     let col = |j: usize, q: f64| median(rows.iter().map(|r| r[j]).collect(), q);
     println!(
-        "{} runs: p50 {:.2} ms, p99 {:.2} ms; medians: buffering {:.2}, motion {:.2}, features {:.2}, network {:.2}, decode {:.2} ms; objects {:.0}",
+        "{} runs: p50 {:.2} ms, p99 {:.2} ms; medians: buffering {:.2}, motion {:.2}, features {:.2} (lidar {:.2}, radar graph {:.2}, map {:.2}), network {:.2}, decode {:.2} ms; objects {:.0}",
         rows.len(),
         col(0, 0.5),
         col(0, 0.99),
         col(1, 0.5),
         col(2, 0.5),
         col(3, 0.5),
+        col(7, 0.5),
+        col(8, 0.5),
+        col(9, 0.5),
         col(4, 0.5),
         col(5, 0.5),
         col(6, 0.5)
