@@ -204,11 +204,16 @@ impl WithSimd for Product<'_> {
         // blocks of 8 on AVX-512 (measured on a 3×3 convolution's slab, 2026-12-17: 12 rows × 2
         // vectors ran 1.7× slower than 8 — the twelve row pointers and the accumulators then
         // spill — and 6 or 10 no faster than 8).
+        // On AVX2, 4 rows × 3 vectors ran faster than 6 × 2 (86 against 79 GFLOP/s on one
+        // core for a 3×3 convolution's product, AMD EPYC, 2026-12-17: `kernel_shapes_timing`),
+        // so its column panels are 3 vectors wide wherever the rest allows (4 left: 2 + 2).
         let mut v0 = 0;
         while v0 < nvec {
-            let nv = match nvec - v0 {
-                3 => 3,
-                1 => 1,
+            let nv = match (nvec - v0, l >= 16) {
+                (3, _) => 3,
+                (1, _) => 1,
+                (4, false) => 2,
+                (r, false) if r > 4 => 3,
                 _ => 2,
             };
             let j0 = v0 * l;
@@ -254,12 +259,13 @@ fn block<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &m
     };
     let mut acc = [start; MR];
     let b = &p.b[j0..];
+    // `B`'s rows as whole vectors (`ldb` is a multiple of the lanes, `j0` of a vector).
+    let ldv = p.ldb / l;
     for (s, &seg) in p.segments.iter().enumerate() {
-        let arows: [&[f32]; MR] = core::array::from_fn(|r| &p.a[(i0 + r) * p.lda + seg..(i0 + r) * p.lda + seg + k]);
-        let b = &b[s * k * p.ldb..];
-        for q in 0..k {
-            let (bv, _) = S::as_simd_f32s(&b[q * p.ldb..q * p.ldb + NV * l]);
-            let bv: [S::f32s; NV] = core::array::from_fn(|v| bv[v]);
+        let arows: [&[f32]; MR] = core::array::from_fn(|r| &p.a[(i0 + r) * p.lda + seg..][..k]);
+        let (bvec, _) = S::as_simd_f32s(&b[s * k * p.ldb..][..(k - 1) * p.ldb + NV * l]);
+        for (q, bv) in bvec.chunks(ldv).enumerate() {
+            let bv: &[S::f32s; NV] = bv[..NV].try_into().unwrap();
             for r in 0..MR {
                 let x = simd.splat_f32s(arows[r][q]);
                 for v in 0..NV {
@@ -478,6 +484,72 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+    /// Not a check: times register-block shapes of the AVX2 kernel on a 3×3 convolution's
+    /// product (`cargo test --release --workspace kernel_shapes -- --ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn kernel_shapes_timing() {
+        struct K<'a, const MR: usize, const NV: usize> {
+            p: Shape<'a>,
+            c: &'a mut [f32],
+        }
+        impl<const MR: usize, const NV: usize> WithSimd for K<'_, MR, NV> {
+            type Output = ();
+            #[inline(always)]
+            fn with_simd<S: Simd>(self, simd: S) {
+                let l = S::F32_LANES;
+                let mut j0 = 0;
+                while j0 < self.p.n {
+                    rows::<S, MR, NV>(simd, self.p, self.c, j0, (self.p.n - j0).min(NV * l));
+                    j0 += NV * l;
+                }
+            }
+        }
+        let Some(v3) = pulp::x86::V3::try_new() else { return };
+        for &(cin, n) in &[(64usize, 64usize), (96, 96), (32, 48)] {
+            let (w, rows_) = (66usize, 32usize);
+            let k = 3 * cin;
+            let m = rows_ * w;
+            let a: Vec<f32> = (0..(rows_ + 2) * w * cin + 3 * cin).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
+            let bw: Vec<f32> = (0..3 * k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+            let panel = Panel::new(&bw, 3 * k, n);
+            let segs = [0, w * cin, 2 * w * cin];
+            let mut c = vec![0.0f32; m * n];
+            let flops = 2.0 * (m * 3 * k * n) as f64;
+            macro_rules! time {
+                ($mr:literal, $nv:literal) => {{
+                    let mut best = f64::INFINITY;
+                    for _ in 0..30 {
+                        let Product { shape, c: cc } = Product::new(m, Lhs { a: &a, lda: cin, segments: &segs, k }, &panel, 0, Out { c: &mut c, ldc: n, off: 0, period: m, valid: m, up: None }, Epilogue::Bias { relu: true }).unwrap();
+                        let t = std::time::Instant::now();
+                        Simd::vectorize(v3, K::<$mr, $nv> { p: shape, c: cc });
+                        best = best.min(t.elapsed().as_secs_f64());
+                    }
+                    println!("cin {cin} n {n}: {}x{}: {:.1} GFLOP/s", $mr, $nv, flops / best * 1e-9);
+                }};
+            }
+            time!(6, 2);
+            time!(5, 2);
+            time!(4, 2);
+            time!(3, 2);
+            if n % 24 == 0 {
+                time!(4, 3);
+                time!(3, 3);
+            }
+            if n % 32 == 0 {
+                time!(2, 4);
+                time!(3, 4);
+            }
+            time!(8, 1);
+            let mut best = f64::INFINITY;
+            for _ in 0..30 {
+                let t = std::time::Instant::now();
+                product(m, Lhs { a: &a, lda: cin, segments: &segs, k }, &panel, 0, Out { c: &mut c, ldc: n, off: 0, period: m, valid: m, up: None }, Epilogue::Bias { relu: true });
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            println!("cin {cin} n {n}: as dispatched: {:.1} GFLOP/s", flops / best * 1e-9);
         }
     }
 }
