@@ -508,8 +508,8 @@ mod tests {
             }
         }
         let Some(v3) = pulp::x86::V3::try_new() else { return };
-        for &(cin, n) in &[(64usize, 64usize), (96, 96), (32, 48)] {
-            let (w, rows_) = (66usize, 32usize);
+        for &(cin, n, w) in &[(44usize, 24usize, 202usize), (32, 32, 102), (32, 48, 102), (48, 64, 52), (96, 96, 66)] {
+            let rows_ = (128 * 1024 / (w * cin)).max(1);
             let k = 3 * cin;
             let m = rows_ * w;
             let a: Vec<f32> = (0..(rows_ + 2) * w * cin + 3 * cin).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
@@ -530,19 +530,19 @@ mod tests {
                     println!("cin {cin} n {n}: {}x{}: {:.1} GFLOP/s", $mr, $nv, flops / best * 1e-9);
                 }};
             }
-            time!(6, 2);
-            time!(5, 2);
-            time!(4, 2);
-            time!(3, 2);
+            if n % 16 == 0 {
+                time!(6, 2);
+                time!(5, 2);
+                time!(4, 2);
+                time!(3, 2);
+            }
             if n % 24 == 0 {
                 time!(4, 3);
                 time!(3, 3);
             }
             if n % 32 == 0 {
                 time!(2, 4);
-                time!(3, 4);
             }
-            time!(8, 1);
             let mut best = f64::INFINITY;
             for _ in 0..30 {
                 let t = std::time::Instant::now();
@@ -550,6 +550,20 @@ mod tests {
                 best = best.min(t.elapsed().as_secs_f64());
             }
             println!("cin {cin} n {n}: as dispatched: {:.1} GFLOP/s", flops / best * 1e-9);
+        }
+        // The trajectory header's first linear layer: 16 ROIs, 2304 → 256.
+        for &(m, k, n) in &[(16usize, 2304usize, 256usize), (64, 2304, 256), (2048, 32, 32), (2048, 7, 32)] {
+            let a: Vec<f32> = (0..m * k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
+            let bw: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+            let panel = Panel::new(&bw, k, n);
+            let mut c = vec![0.0f32; m * n];
+            let mut best = f64::INFINITY;
+            for _ in 0..30 {
+                let t = std::time::Instant::now();
+                product(m, Lhs { a: &a, lda: k, segments: &[0], k }, &panel, 0, Out { c: &mut c, ldc: n, off: 0, period: m, valid: m, up: None }, Epilogue::Bias { relu: true });
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            println!("linear {m} x {k} -> {n}: {:.3} ms, {:.1} GFLOP/s", best * 1e3, 2.0 * (m * k * n) as f64 / best * 1e-9);
         }
     }
 }

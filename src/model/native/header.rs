@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 
-use super::conv::{with_thread_kept, Act, ConvLayer, View};
+use super::conv::{with_thread_kept, Act, ConvLayer, Kept, View};
 use super::gemm::{product, Epilogue, Lhs, Out, Panel};
 use crate::model::roi::{GridExtent, Roi};
 
@@ -24,7 +24,16 @@ pub(crate) struct Dense {
     pub(crate) d_out: usize,
     /// `w` laid out for the gemm.
     panel: Panel,
+    /// For a large layer, its columns in bands (each with its bias), one per thread: a product
+    /// with few rows (the header's first linear layer on a frame's ROIs: 16 × 2304 → 256) is
+    /// bound by streaming its 2.4 MB of weights, which two threads split. Empty otherwise.
+    bands: Vec<(usize, Panel)>,
+    /// The bands' outputs, kept from one call to the next.
+    parts: Kept<Vec<Vec<f32>>>,
 }
+
+/// Weights (`d_in · d_out`) from which a layer's columns are split into bands.
+const BANDED_WEIGHTS: usize = 256 * 1024;
 
 impl Dense {
     /// From burn's module (`None` when the values cannot be read back).
@@ -41,7 +50,22 @@ impl Dense {
     pub(crate) fn new(w: Vec<f32>, b: Vec<f32>, d_in: usize, d_out: usize) -> Dense {
         assert_eq!((w.len(), b.len()), (d_in * d_out, d_out), "linear {d_in} → {d_out}: weights of {}, bias of {}", w.len(), b.len());
         let panel = Panel::new(&w, d_in, d_out).with_bias(&b);
-        Dense { w, b, d_in, d_out, panel }
+        let parts = if d_in * d_out >= BANDED_WEIGHTS && d_out >= 96 { 2 } else { 1 };
+        // Band edges on whole 48-column groups (3 AVX2 vectors, 3 AVX-512 ones).
+        let per = d_out.div_ceil(parts).next_multiple_of(48);
+        let bands = if parts > 1 {
+            (0..d_out)
+                .step_by(per)
+                .map(|j0| {
+                    let j1 = (j0 + per).min(d_out);
+                    let cols: Vec<f32> = w.chunks_exact(d_out).flat_map(|row| row[j0..j1].iter().copied()).collect();
+                    (j0, Panel::new(&cols, d_in, j1 - j0).with_bias(&b[j0..j1]))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Dense { w, b, d_in, d_out, panel, bands, parts: Default::default() }
     }
 
     /// `x` `[n, d_in]` → `[n, d_out]`, ReLU applied when `relu`.
@@ -61,6 +85,24 @@ impl Dense {
     /// [`Dense::forward`] into the slice `y`, exactly `[n, d_out]`.
     pub(crate) fn forward_to(&self, x: &[f32], n: usize, relu: bool, y: &mut [f32]) {
         assert_eq!(y.len(), n * self.d_out, "linear: output of {} for {n} × {}", y.len(), self.d_out);
+        if !self.bands.is_empty() && n >= 2 && rayon::current_num_threads() > 1 {
+            // Each band on its own thread into a buffer of its own (kept across calls), then
+            // into its columns of `y`.
+            let mut parts = self.parts.take();
+            parts.resize_with(self.bands.len(), Vec::new);
+            parts.par_iter_mut().zip(&self.bands).for_each(|(part, (_, band))| {
+                super::conv::fit(part, n * band.n);
+                let out = Out { c: &mut part[..n * band.n], ldc: band.n, off: 0, period: n, valid: n, up: None };
+                product(n, Lhs { a: x, lda: self.d_in, segments: &[0], k: self.d_in }, band, 0, out, Epilogue::Bias { relu });
+            });
+            for (part, (j0, band)) in parts.iter().zip(&self.bands) {
+                for (row, src) in y.chunks_exact_mut(self.d_out).zip(part[..n * band.n].chunks_exact(band.n)) {
+                    row[*j0..*j0 + band.n].copy_from_slice(src);
+                }
+            }
+            self.parts.put(parts);
+            return;
+        }
         let out = Out { c: y, ldc: self.d_out, off: 0, period: n.max(1), valid: n.max(1), up: None };
         product(n, Lhs { a: x, lda: self.d_in, segments: &[0], k: self.d_in }, &self.panel, 0, out, Epilogue::Bias { relu });
     }
@@ -196,5 +238,43 @@ impl NativeHeader {
             mode_logits.extend_from_slice(&r[m * t * 4..]);
         }
         HeaderOutput { waypoints, mode_logits }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A linear layer large enough to be split into column bands equals the triple loop (in f64)
+    /// with its bias and ReLU, split across two threads or not, for one row and for several;
+    /// its bands cover the columns once.
+    #[test]
+    fn banded_linear_equals_the_triple_loop() {
+        let (d_in, d_out) = (600, 500);
+        let w: Vec<f32> = (0..d_in * d_out).map(|i| ((i * 7919) % 211) as f32 / 105.0 - 1.0).collect();
+        let b: Vec<f32> = (0..d_out).map(|j| (j % 17) as f32 * 0.3 - 2.0).collect();
+        let dense = Dense::new(w.clone(), b.clone(), d_in, d_out);
+        assert!(dense.bands.len() >= 2, "{} bands", dense.bands.len());
+        let covered: usize = dense.bands.iter().map(|(_, p)| p.n).sum();
+        assert_eq!((dense.bands[0].0, covered), (0, d_out));
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        for n in [1, 5, 16] {
+            let x: Vec<f32> = (0..n * d_in).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+            for relu in [false, true] {
+                let got = pool.install(|| dense.forward(&x, n, relu));
+                let serial = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| dense.forward(&x, n, relu));
+                for i in 0..n {
+                    for j in 0..d_out {
+                        let mut want = b[j] as f64 + (0..d_in).map(|p| x[i * d_in + p] as f64 * w[p * d_out + j] as f64).sum::<f64>();
+                        if relu {
+                            want = want.max(0.0);
+                        }
+                        let g = got[i * d_out + j] as f64;
+                        assert!((g - want).abs() <= 1e-3 * (1.0 + want.abs()), "n {n} ({i}, {j}): {g} vs {want}");
+                        assert!((serial[i * d_out + j] as f64 - want).abs() <= 1e-3 * (1.0 + want.abs()));
+                    }
+                }
+            }
+        }
     }
 }
