@@ -13,9 +13,10 @@ use burn::nn::conv::Conv2d;
 
 use super::gemm::{product, Epilogue, Lhs, Out, Panel, Up};
 
-/// Target size of one thread's im2col tile, floats (≈ 512 KiB: it stays in L2 between being
-/// written and being packed by the gemm).
-const TILE_FLOATS: usize = 128 * 1024;
+/// Target size of one thread's tile (its slab or im2col rows), floats (≈ 256 KiB: it stays in
+/// the L2 of a core with 512 KiB while the product walks it; 512 KiB tiles measured 0.95–0.98×
+/// slower on the AMD EPYC host of 2026-12-17, within its noise).
+const TILE_FLOATS: usize = 64 * 1024;
 
 thread_local! {
     /// Each thread's im2col tile, kept between layers and runs (at most [`TILE_FLOATS`] floats,

@@ -207,7 +207,8 @@ impl WithSimd for Product<'_> {
         // On AVX2, 4 rows × 3 vectors ran faster than 6 × 2 (86 against 79 GFLOP/s on one
         // core for a 3×3 convolution's product, AMD EPYC, 2026-12-17: `kernel_shapes_timing`),
         // so its column panels are 3 vectors wide wherever the rest allows (4 left: 2 + 2).
-        let mut v0 = 0;
+        let mut panels = [(0usize, 0usize); 64];
+        let (mut np, mut v0) = (0, 0);
         while v0 < nvec {
             let nv = match (nvec - v0, l >= 16) {
                 (3, _) => 3,
@@ -216,30 +217,61 @@ impl WithSimd for Product<'_> {
                 (r, false) if r > 4 => 3,
                 _ => 2,
             };
+            if np == panels.len() {
+                // More panels than the table holds (over 1024 columns): the rest as one more
+                // pass over the rows.
+                break;
+            }
+            panels[np] = (v0, nv);
+            np += 1;
+            v0 += nv;
+        }
+        // Rows in bands of `BAND` (a multiple of every block height), each band through every
+        // column panel before the next: the band's rows of `A` (≤ 48 × K floats) stay in cache
+        // across the panels, where one panel at a time over all rows re-read all of `A` per
+        // panel from farther away.
+        const BAND: usize = 48;
+        let mut i_lo = 0;
+        while i_lo < p.m {
+            let i_hi = (i_lo + BAND).min(p.m);
+            for &(v0, nv) in &panels[..np] {
+                let j0 = v0 * l;
+                let cols = (p.n - j0).min(nv * l);
+                match (nv, l >= 16) {
+                    (1, true) => rows::<S, 8, 1>(simd, p, c, j0, cols, i_lo, i_hi),
+                    (2, true) => rows::<S, 8, 2>(simd, p, c, j0, cols, i_lo, i_hi),
+                    (3, true) => rows::<S, 6, 3>(simd, p, c, j0, cols, i_lo, i_hi),
+                    (1, false) => rows::<S, 8, 1>(simd, p, c, j0, cols, i_lo, i_hi),
+                    (2, false) => rows::<S, 6, 2>(simd, p, c, j0, cols, i_lo, i_hi),
+                    _ => rows::<S, 4, 3>(simd, p, c, j0, cols, i_lo, i_hi),
+                }
+            }
+            i_lo = i_hi;
+        }
+        // Columns past the table's panels (never on this network's layers), panel by panel.
+        while v0 < nvec {
+            let nv = (nvec - v0).min(2);
             let j0 = v0 * l;
             let cols = (p.n - j0).min(nv * l);
-            match (nv, l >= 16) {
-                (1, true) => rows::<S, 8, 1>(simd, p, c, j0, cols),
-                (2, true) => rows::<S, 8, 2>(simd, p, c, j0, cols),
-                (3, true) => rows::<S, 6, 3>(simd, p, c, j0, cols),
-                (1, false) => rows::<S, 8, 1>(simd, p, c, j0, cols),
-                (2, false) => rows::<S, 6, 2>(simd, p, c, j0, cols),
-                _ => rows::<S, 4, 3>(simd, p, c, j0, cols),
+            if nv == 2 {
+                rows::<S, 4, 2>(simd, p, c, j0, cols, 0, p.m);
+            } else {
+                rows::<S, 4, 1>(simd, p, c, j0, cols, 0, p.m);
             }
             v0 += nv;
         }
     }
 }
 
-/// All rows of `C`'s column panel `j0 .. j0 + cols` (at most `NV` vectors wide).
+/// Rows `i_lo .. i_hi` of `C`'s column panel `j0 .. j0 + cols` (at most `NV` vectors wide).
 #[inline(always)]
-fn rows<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], j0: usize, cols: usize) {
-    let mut i0 = 0;
-    while i0 + MR <= p.m {
+fn rows<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], j0: usize, cols: usize, i_lo: usize, i_hi: usize) {
+    let mut i0 = i_lo;
+    while i0 + MR <= i_hi {
         block::<S, MR, NV>(simd, p, c, i0, j0, cols);
         i0 += MR;
     }
-    while i0 < p.m {
+    while i0 < i_hi {
         block::<S, 1, NV>(simd, p, c, i0, j0, cols);
         i0 += 1;
     }
@@ -341,7 +373,7 @@ mod tests {
     /// window), large and small shapes: `c` ends up as what it held plus the product.
     #[test]
     fn adds_with_overlapping_rows() {
-        for &(m, k, n, lda) in &[(120, 48, 24, 16), (3, 9, 4, 3), (64, 30, 7, 10)] {
+        for &(m, k, n, lda) in &[(120, 48, 24, 16), (3, 9, 4, 3), (64, 30, 7, 10), (7, 4, 1100, 4)] {
             let a: Vec<f32> = (0..(m - 1) * lda + k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
             let b: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
             let before: Vec<f32> = (0..m * n).map(|i| (i % 13) as f32 - 6.0).collect();
@@ -502,7 +534,7 @@ mod tests {
                 let l = S::F32_LANES;
                 let mut j0 = 0;
                 while j0 < self.p.n {
-                    rows::<S, MR, NV>(simd, self.p, self.c, j0, (self.p.n - j0).min(NV * l));
+                    rows::<S, MR, NV>(simd, self.p, self.c, j0, (self.p.n - j0).min(NV * l), 0, self.p.m);
                     j0 += NV * l;
                 }
             }
