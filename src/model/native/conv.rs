@@ -14,8 +14,9 @@ use burn::nn::conv::Conv2d;
 use super::gemm::{product, Epilogue, Lhs, Out, Panel, Up};
 
 /// Target size of one thread's tile (its slab or im2col rows), floats (≈ 256 KiB: it stays in
-/// the L2 of a core with 512 KiB while the product walks it; 512 KiB tiles measured 0.95–0.98×
-/// slower on the AMD EPYC host of 2026-12-17, within its noise).
+/// the L2 of a core with 512 KiB while the product walks it; on the AMD EPYC host of 2026-12-17
+/// the dense forward with these tiles took 0.95–0.98× the time it took with 512 KiB ones, a gain
+/// within that host's noise).
 const TILE_FLOATS: usize = 64 * 1024;
 
 thread_local! {

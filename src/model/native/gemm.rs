@@ -307,13 +307,20 @@ fn block<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &m
         }
     }
     let zero = simd.splat_f32s(0.0);
-    for (r, acc) in acc.iter().enumerate() {
-        let i = i0 + r;
-        let x = i % p.period;
+    // The block's first row's place in the row map, the next rows' by counting (two integer
+    // divisions per row were most of a product's time when `k` is small: a radar slot's 7
+    // features).
+    let (mut y, mut x) = (i0 / p.period, i0 % p.period);
+    for acc in acc.iter() {
+        let (yy, xx) = (y, x);
+        x += 1;
+        if x == p.period {
+            (y, x) = (y + 1, 0);
+        }
+        let (y, x) = (yy, xx);
         if x >= p.valid {
             continue;
         }
-        let y = i / p.period;
         let vals: [S::f32s; NV] = core::array::from_fn(|v| match p.epilogue {
             Epilogue::Bias { relu: true } => simd.max_f32s(acc[v], zero),
             _ => acc[v],
