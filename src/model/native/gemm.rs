@@ -525,8 +525,10 @@ mod tests {
             }
         }
     }
-    /// Not a check: times register-block shapes of the AVX2 kernel on a 3×3 convolution's
-    /// product (`cargo test --release --workspace kernel_shapes -- --ignored --nocapture`).
+    /// Times the AVX2 kernel's register-block shapes on 3×3 convolutions' products and prints
+    /// their GFLOP/s (`cargo test --release --workspace kernel_shapes -- --ignored --nocapture`;
+    /// ignored: a timing, run by hand), checking that every shape computes the same product
+    /// as the dispatched one (the same sums in the same order: equal bit for bit).
     #[test]
     #[ignore]
     fn kernel_shapes_timing() {
@@ -556,6 +558,8 @@ mod tests {
             let panel = Panel::new(&bw, 3 * k, n);
             let segs = [0, w * cin, 2 * w * cin];
             let mut c = vec![0.0f32; m * n];
+            let mut want = vec![0.0f32; m * n];
+            product(m, Lhs { a: &a, lda: cin, segments: &segs, k }, &panel, 0, Out { c: &mut want, ldc: n, off: 0, period: m, valid: m, up: None }, Epilogue::Bias { relu: true });
             let flops = 2.0 * (m * 3 * k * n) as f64;
             macro_rules! time {
                 ($mr:literal, $nv:literal) => {{
@@ -566,6 +570,8 @@ mod tests {
                         Simd::vectorize(v3, K::<$mr, $nv> { p: shape, c: cc });
                         best = best.min(t.elapsed().as_secs_f64());
                     }
+                    assert!(c == want, "cin {cin} n {n}: the {}x{} blocks differ from the dispatched product", $mr, $nv);
+                    c.fill(0.0);
                     println!("cin {cin} n {n}: {}x{}: {:.1} GFLOP/s", $mr, $nv, flops / best * 1e-9);
                 }};
             }
