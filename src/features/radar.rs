@@ -164,7 +164,6 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<
     let res = cfg.radar_resolution_m() as f32;
     let (x0, y0) = (cfg.lidar.x_min as f32, cfg.lidar.y_min as f32);
     pairs.resize_with(m, SweepPairs::default);
-    pairs.truncate(m);
     let assoc: Vec<usize> = pairs
         .par_iter_mut()
         .enumerate()

@@ -207,25 +207,6 @@ impl WithSimd for Product<'_> {
         // On AVX2, 4 rows × 3 vectors ran faster than 6 × 2 (86 against 79 GFLOP/s on one
         // core for a 3×3 convolution's product, AMD EPYC, 2026-12-17: `kernel_shapes_timing`),
         // so its column panels are 3 vectors wide wherever the rest allows (4 left: 2 + 2).
-        let mut panels = [(0usize, 0usize); 64];
-        let (mut np, mut v0) = (0, 0);
-        while v0 < nvec {
-            let nv = match (nvec - v0, l >= 16) {
-                (3, _) => 3,
-                (1, _) => 1,
-                (4, false) => 2,
-                (r, false) if r > 4 => 3,
-                _ => 2,
-            };
-            if np == panels.len() {
-                // More panels than the table holds (over 1024 columns): the rest as one more
-                // pass over the rows.
-                break;
-            }
-            panels[np] = (v0, nv);
-            np += 1;
-            v0 += nv;
-        }
         // Rows in bands of `BAND` (a multiple of every block height), each band through every
         // column panel before the next: the band's rows of `A` (≤ 48 × K floats) stay in cache
         // across the panels, where one panel at a time over all rows re-read all of `A` per
@@ -234,7 +215,15 @@ impl WithSimd for Product<'_> {
         let mut i_lo = 0;
         while i_lo < p.m {
             let i_hi = (i_lo + BAND).min(p.m);
-            for &(v0, nv) in &panels[..np] {
+            let mut v0 = 0;
+            while v0 < nvec {
+                let nv = match (nvec - v0, l >= 16) {
+                    (3, _) => 3,
+                    (1, _) => 1,
+                    (4, false) => 2,
+                    (r, false) if r > 4 => 3,
+                    _ => 2,
+                };
                 let j0 = v0 * l;
                 let cols = (p.n - j0).min(nv * l);
                 match (nv, l >= 16) {
@@ -245,20 +234,9 @@ impl WithSimd for Product<'_> {
                     (2, false) => rows::<S, 6, 2>(simd, p, c, j0, cols, i_lo, i_hi),
                     _ => rows::<S, 4, 3>(simd, p, c, j0, cols, i_lo, i_hi),
                 }
+                v0 += nv;
             }
             i_lo = i_hi;
-        }
-        // Columns past the table's panels (never on this network's layers), panel by panel.
-        while v0 < nvec {
-            let nv = (nvec - v0).min(2);
-            let j0 = v0 * l;
-            let cols = (p.n - j0).min(nv * l);
-            if nv == 2 {
-                rows::<S, 4, 2>(simd, p, c, j0, cols, 0, p.m);
-            } else {
-                rows::<S, 4, 1>(simd, p, c, j0, cols, 0, p.m);
-            }
-            v0 += nv;
         }
     }
 }
@@ -312,12 +290,12 @@ fn block<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &m
     // features).
     let (mut y, mut x) = (i0 / p.period, i0 % p.period);
     for acc in acc.iter() {
-        let (yy, xx) = (y, x);
+        let (row_y, row_x) = (y, x);
         x += 1;
         if x == p.period {
             (y, x) = (y + 1, 0);
         }
-        let (y, x) = (yy, xx);
+        let (y, x) = (row_y, row_x);
         if x >= p.valid {
             continue;
         }
