@@ -6,10 +6,12 @@ use burn::prelude::*;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
+use liranet::features::Tensor as Raster;
+use liranet::features::radar::{RadarGraph, SweepPairs};
 use liranet::model::input::{RadarBatch, RadarSlots};
 use liranet::model::network::LiRaNetConfig;
 
-/// 5 sweeps × 800 associated cells at pseudo-random places on the 100 × 100 radar grid (the
+/// 5 sweeps × ~770 associated cells (800 draws, repeats dropped) at pseudo-random places on the 100 × 100 radar grid (the
 /// simulator's scenes associate 1–6 k of the 50 000 (sweep, cell) slots).
 fn radar_slots(d: &Device) -> RadarBatch {
     host_slots().into_batch(d)
@@ -17,15 +19,43 @@ fn radar_slots(d: &Device) -> RadarBatch {
 
 fn host_slots() -> RadarSlots {
     let mut slots = RadarSlots::new(1, 5, 100, 100);
-    let mut state = 7u64;
-    for s in 0..5 {
-        for _ in 0..800 {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            let cell = (state >> 33) as usize % 10_000;
-            slots.push(0, s, cell, &[10.0, -5.0, 3.0, 2.0, 1.0, 0.3, -0.2]);
+    for (s, p) in host_graph().pairs.iter().enumerate() {
+        for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(7)) {
+            slots.push(0, s, cell as usize, f);
         }
     }
     slots
+}
+
+/// The same slots as a radar graph (one point per sweep, associated with every one of the
+/// sweep's cells, one slot per cell: K = 1), what the native module reads.
+fn host_graph() -> RadarGraph {
+    let mut state = 7u64;
+    let pairs: Vec<SweepPairs> = (0..5)
+        .map(|s| {
+            let mut cells: Vec<u32> = (0..800)
+                .map(|_| {
+                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    ((state >> 33) % 10_000) as u32
+                })
+                .collect();
+            cells.sort_unstable();
+            cells.dedup();
+            let n = cells.len();
+            SweepPairs { point: vec![s as i32; n], cell: cells, features: [10.0, -5.0, 3.0, 2.0, 1.0, 0.3, -0.2].repeat(n) }
+        })
+        .collect();
+    let raster = |shape: Vec<usize>, data| Raster { shape, data };
+    let cells_associated = pairs.iter().map(|p| p.len()).sum();
+    RadarGraph {
+        points: raster(vec![5, 5], [10.0, -5.0, 3.0, 2.0, 1.0].repeat(5)),
+        point_sweep: Raster { shape: vec![5], data: (0..5).collect() },
+        index: Raster { shape: vec![0], data: Vec::new() },
+        features: raster(vec![0], Vec::new()),
+        pairs,
+        grid: (100, 100),
+        cells_associated,
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -47,7 +77,7 @@ fn bench(c: &mut Criterion) {
         let (lidar_v, map_v) = (vec![0f32; 30 * 200 * 200], vec![0f32; 3 * 200 * 200]);
         g.bench_function(if radar > 0 { "native_radar_on" } else { "native_radar_off" }, |b| {
             b.iter(|| {
-                let r = native.radar().and_then(|m| m.forward(&host_slots()));
+                let r = native.radar().and_then(|m| m.forward(&host_graph()));
                 let out = native.forward(&lidar_v, [30, 200, 200], &map_v, [3, 200, 200], r.as_ref());
                 black_box(out.det.to_chw());
                 native.recycle(out);
@@ -73,9 +103,9 @@ fn bench(c: &mut Criterion) {
     let native = liranet::model::native::NativeDense::new(&net).expect("native layers");
     g.bench_function("radar_module_network_native", |b| {
         b.iter(|| {
-            let slots = host_slots();
+            let graph = host_graph();
             let m = native.radar().expect("radar");
-            let out = m.forward(&slots).expect("one frame");
+            let out = m.forward(&graph).expect("this module's sweeps");
             black_box(&out);
             m.recycle(out);
         })

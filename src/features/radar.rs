@@ -195,6 +195,21 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<
                 };
                 for row in r0..=r1 {
                     let dy = py - cy[row];
+                    if k == 1 {
+                        // One neighbour (the presets' K): the row's cells as slices, the nearer
+                        // point taken without a branch (the loop vectorises); a later point
+                        // takes a cell only when strictly nearer, as the insertion below does.
+                        let (dy2, lo, hi) = (dy * dy, row * wr + c0, row * wr + c1);
+                        let iv = i as i32;
+                        for ((dd, ii), &x) in dist[lo..=hi].iter_mut().zip(&mut idx[lo..=hi]).zip(&cx[c0..=c1]) {
+                            let dx = px - x;
+                            let d2 = dx * dx + dy2;
+                            let take = d2 <= r2 && d2 < *dd;
+                            *dd = if take { d2 } else { *dd };
+                            *ii = if take { iv } else { *ii };
+                        }
+                        continue;
+                    }
                     for col in c0..=c1 {
                         let dx = px - cx[col];
                         let d2 = dx * dx + dy * dy;

@@ -212,12 +212,19 @@ impl WithSimd for Product<'_> {
         // across the panels, where one panel at a time over all rows re-read all of `A` per
         // panel from farther away.
         const BAND: usize = 48;
+        // A short product (K ≤ 64) exactly 4 AVX2 vectors wide — the radar module's folded
+        // 32 → 32 layer — in 2 × 4 blocks: one pass over `A` and all of its row's outputs
+        // at once, where the row pointers and stores of two 6 × 2 panels weigh more than the
+        // few steps of `K` (`kernel_shapes_timing`, AMD EPYC, 2026-12-17: 36.4 against 27.2
+        // GFLOP/s on one core for 108 × 32 → 32).
+        let short4 = l < 16 && nvec == 4 && p.segments.len() * p.k <= 64;
         let mut i_lo = 0;
         while i_lo < p.m {
             let i_hi = (i_lo + BAND).min(p.m);
             let mut v0 = 0;
             while v0 < nvec {
                 let nv = match (nvec - v0, l >= 16) {
+                    _ if short4 => 4,
                     (3, _) => 3,
                     (1, _) => 1,
                     (4, false) => 2,
@@ -232,6 +239,7 @@ impl WithSimd for Product<'_> {
                     (3, true) => rows::<S, 6, 3>(simd, p, c, j0, cols, i_lo, i_hi),
                     (1, false) => rows::<S, 8, 1>(simd, p, c, j0, cols, i_lo, i_hi),
                     (2, false) => rows::<S, 6, 2>(simd, p, c, j0, cols, i_lo, i_hi),
+                    (4, false) => rows::<S, 2, 4>(simd, p, c, j0, cols, i_lo, i_hi),
                     _ => rows::<S, 4, 3>(simd, p, c, j0, cols, i_lo, i_hi),
                 }
                 v0 += nv;
@@ -451,7 +459,7 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     fn every_simd_level_equals_the_triple_loop() {
         use pulp::Simd;
-        for &(rows, period, valid, k, n) in &[(3, 9, 7, 13, 24), (4, 6, 6, 5, 7), (2, 11, 10, 40, 48), (5, 4, 3, 3, 33), (1, 13, 13, 17, 64), (3, 5, 5, 8, 4)] {
+        for &(rows, period, valid, k, n) in &[(3, 9, 7, 13, 24), (4, 6, 6, 5, 7), (2, 11, 10, 40, 48), (5, 4, 3, 3, 33), (1, 13, 13, 17, 64), (3, 5, 5, 8, 4), (7, 7, 7, 32, 32), (2, 9, 8, 20, 29), (3, 5, 5, 70, 32)] {
             let m = (rows - 1) * period + valid;
             let a: Vec<f32> = (0..m * k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
             let bw: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
@@ -587,6 +595,33 @@ mod tests {
                 best = best.min(t.elapsed().as_secs_f64());
             }
             println!("linear {m} x {k} -> {n}: {:.3} ms, {:.1} GFLOP/s", best * 1e3, 2.0 * (m * k * n) as f64 / best * 1e-9);
+        }
+        // The radar module's folded products: a band's run of one sweep's slots, 32 → 32.
+        for &(m, k, n) in &[(108usize, 32usize, 32usize), (2048, 32, 32)] {
+            let a: Vec<f32> = (0..m * k).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
+            let bw: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+            let panel = Panel::new(&bw, k, n);
+            let (mut c, mut want) = (vec![0.0f32; m * n], vec![0.0f32; m * n]);
+            product(m, Lhs { a: &a, lda: k, segments: &[0], k }, &panel, 0, Out { c: &mut want, ldc: n, off: 0, period: m, valid: m, up: None }, Epilogue::Bias { relu: false });
+            let flops = 2.0 * (m * k * n) as f64;
+            macro_rules! time {
+                ($mr:literal, $nv:literal) => {{
+                    let mut best = f64::INFINITY;
+                    for _ in 0..200 {
+                        let Product { shape, c: cc } = Product::new(m, Lhs { a: &a, lda: k, segments: &[0], k }, &panel, 0, Out { c: &mut c, ldc: n, off: 0, period: m, valid: m, up: None }, Epilogue::Bias { relu: false }).unwrap();
+                        let t = std::time::Instant::now();
+                        Simd::vectorize(v3, K::<$mr, $nv> { p: shape, c: cc });
+                        best = best.min(t.elapsed().as_secs_f64());
+                    }
+                    assert!(c == want, "linear {m} x {k} -> {n}: the {}x{} blocks differ from the dispatched product", $mr, $nv);
+                    println!("linear {m} x {k} -> {n}: {}x{}: {:.1} GFLOP/s", $mr, $nv, flops / best * 1e-9);
+                }};
+            }
+            time!(6, 2);
+            time!(4, 2);
+            time!(3, 4);
+            time!(2, 4);
+            time!(4, 4);
         }
     }
 }

@@ -19,8 +19,8 @@
 //! The trajectory header runs here too ([`NativeHeader`]): rotated bilinear crops of the
 //! channels-last features, the crops' convolutions, the linear layers as gemms.
 //!
-//! The radar feature module runs here too ([`NativeRadar`]): its MLPs on the associated slots
-//! where the features stage left them, no upload, the output channels-last.
+//! The radar feature module runs here too ([`NativeRadar`]): its MLPs on the radar graph's
+//! associated pairs where the features stage left them, no upload, the output channels-last.
 //!
 //! burn stays the reference (the tests hold this path within 1e-5 of it), the training path and
 //! the GPU path. The config's `cpu_engine` picks the path for `device: cpu` (`native`, the
@@ -156,8 +156,16 @@ pub struct NativeDense {
     header: NativeHeader,
     /// Activation buffers reused from one forward to the next.
     pool: Pool,
-    /// The radar slots' builder, reused from one forward to the next.
-    slots: conv::Kept<crate::model::input::RadarSlots>,
+}
+
+/// Where the dense forward's radar features come from.
+enum RadarIn<'a> {
+    /// No radar.
+    None,
+    /// The module's output, computed by the caller.
+    Ready(&'a Act),
+    /// The module on this graph, run here beside the first stems.
+    Graph(&'a NativeRadar, &'a crate::features::radar::RadarGraph),
 }
 
 /// The dense network's outputs, channels-last.
@@ -232,7 +240,6 @@ impl NativeDense {
             radar_channels,
             header,
             pool: Pool::default(),
-            slots: Default::default(),
         })
     }
 
@@ -272,33 +279,24 @@ impl NativeDense {
     }
 
     /// The dense forward of one frame's built inputs, as `Pipeline::run` does it: the radar
-    /// module on the inputs' associated slots, then [`Self::forward`] on the rasters.
+    /// module on the inputs' radar graph, then [`Self::forward`] on the rasters.
     pub fn forward_bev(&self, inputs: &BevInputs) -> DenseOutput {
         self.forward_bev_marked(inputs, &mut |_, _| {})
     }
 
-    /// [`Self::forward_bev`] calling `mark(layer, op)` as each step ends (the radar slots'
-    /// gathering and module, then [`Self::forward_marked`]'s steps), for per-layer timing
-    /// (`tools/examples/forward_layers.rs --engine native`); the same computation.
+    /// [`Self::forward_bev`] calling `mark(layer, op)` as each step ends ([`Self::forward_marked`]'s
+    /// steps, the first two stems and the radar module as one, `overlapped`: they run side by
+    /// side), for per-layer timing (`tools/examples/forward_layers.rs --engine native`); the same
+    /// computation.
     pub fn forward_bev_marked(&self, inputs: &BevInputs, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
+        // The radar module on the graph as the features stage left it (none when the inputs
+        // were built with radar off, or for another module's sweeps).
         let radar = match &self.radar {
-            Some(module) => {
-                // Into the builder kept from the last frame (its buffers already touched).
-                let mut slots = self.slots.take();
-                let some = crate::model::input::radar_slots_into(&[inputs], &mut slots);
-                mark("radar_module", "slots");
-                let out = if some { module.forward_marked(&slots, mark) } else { None };
-                self.slots.put(slots);
-                out
-            }
-            None => None,
+            Some(module) if inputs.radar.sweeps() > 0 && module.accepts(&inputs.radar) => RadarIn::Graph(module, &inputs.radar),
+            _ => RadarIn::None,
         };
         let (l, m) = (&inputs.lidar, &inputs.map);
-        let out = self.forward_marked(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar.as_ref(), mark);
-        if let (Some(module), Some(a)) = (&self.radar, radar) {
-            module.recycle(a);
-        }
-        out
+        self.forward_from(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar, mark)
     }
 
     /// Gives a forward's outputs back for the next forward to reuse (optional: without it the
@@ -324,27 +322,56 @@ impl NativeDense {
     /// `LiRaNet::forward_profiled` (`lidar_stem1`, `block1.b2`, `fpn.lateral1`, …) — for
     /// per-layer timing; the same computation.
     pub fn forward_marked(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: Option<&Act>, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
+        self.forward_from(lidar, lidar_chw, map, map_chw, radar.map_or(RadarIn::None, RadarIn::Ready), mark)
+    }
+
+    /// [`Self::forward_marked`] with the radar features given or computed here.
+    fn forward_from(&self, lidar: &[f32], lidar_chw: [usize; 3], map: &[f32], map_chw: [usize; 3], radar: RadarIn<'_>, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
         let pool = &self.pool;
         let chw = |data: &[f32], [c, h, w]: [usize; 3]| Act::from_chw_in(data, c, h, w, pool.take(c * h * w));
         // The lidar occupancy goes into the first lidar stem as it is (channels-first, mostly
         // zeros: `ConvLayer::forward_sparse_chw`); only the map is converted.
         let xm = chw(map, map_chw);
         mark("input", "to_channels_last");
-        let r = if radar.is_some() { self.radar_channels } else { 0 };
+        let r = if matches!(radar, RadarIn::None) { 0 } else { self.radar_channels };
         let (l1c, m1c) = (self.lidar[0].conv.cout, self.map[0].conv.cout);
         // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
         let (h1, w1) = self.lidar[0].out_hw(lidar_chw[1], lidar_chw[2]);
         let mut x1 = pool.act(h1, w1, l1c + m1c + r); // every channel written below
         let ldc1 = x1.c;
-        self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
-        mark("lidar_stem1", "sparse_conv");
-        self.map[0].forward_into(xm.view(), &mut x1, l1c);
-        mark("map_stem1", "conv");
-        if let Some(ra) = radar {
+        let computed = match radar {
+            // The radar module beside the first two stems (neither reads the other's output):
+            // each is split across the threads, and what one leaves idle (the radar bands'
+            // uneven ends, the stems' row bands) the other's tasks fill.
+            RadarIn::Graph(module, graph) => {
+                let stems = |x1: &mut Act| {
+                    self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
+                    self.map[0].forward_into(xm.view(), x1, l1c);
+                };
+                let (out, ()) = rayon::join(|| module.forward(graph).expect("a graph the module accepts"), || stems(&mut x1));
+                mark("stems+radar_module", "overlapped");
+                Some((module, out))
+            }
+            _ => {
+                self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
+                mark("lidar_stem1", "sparse_conv");
+                self.map[0].forward_into(xm.view(), &mut x1, l1c);
+                mark("map_stem1", "conv");
+                None
+            }
+        };
+        let ra = match (&radar, &computed) {
+            (RadarIn::Ready(a), _) => Some(*a),
+            (_, Some((_, a))) => Some(a),
+            _ => None,
+        };
+        if let Some(ra) = ra {
             assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
-            let ldc = x1.c;
-            resize_into(ra.view(), h1, w1, &mut x1.data, ldc, l1c + m1c);
+            resize_into(ra.view(), h1, w1, &mut x1.data, ldc1, l1c + m1c);
             mark("radar_module", "resize");
+        }
+        if let Some((module, a)) = computed {
+            module.recycle(a);
         }
         let x2 = self.next_scale(1, &x1, r, mark);
         let x3 = self.next_scale(2, &x2, r, mark);

@@ -11,39 +11,61 @@
 //! into their cell's temporal pre-activation, and only `T2` runs per cell. That does the work of
 //! the slots that exist: no zero-filled concatenation and no temporal products on the zero
 //! slices of sweeps a cell has no slot in (most of them: a cell has a slot in ~3 of 5 sweeps on
-//! the compact preset), and the slot products split into even chunks across the threads instead
-//! of one task per sweep.
+//! the compact preset).
+//!
+//! The work is split by bands of radar-grid rows, one parallel task each: a sweep's pairs are in
+//! cell order, so a band's slots are one run of each sweep's; the band sums its cells'
+//! contributions in a buffer of its own (a few tens of kB, in the core's cache), runs `T2` on
+//! them and writes its own rows of the output, background included. No per-thread sums over
+//! every active cell to merge afterwards, no cell index to build first: the module reads the
+//! features stage's [`SweepPairs`] as they are, the edge features' scaling
+//! ([`RADAR_FEATURE_SCALE`]) folded into `L1_m`'s rows at load. And `L1_m` is split: the part
+//! reading the point's own features runs once per point, not once for each of the (up to ~80)
+//! cells the point is associated with; per slot only the offset's two rows are added.
 //!
 //! Why: on burn the module is a dozen small ops (uploads of the slots, two linears per sweep, a
 //! scatter-add per sweep, a concatenation, the temporal linears, a dense fill and a scatter, a
 //! permute to channels-first) whose fixed costs were most of radar's share of a run
-//! (BENCHMARKS.md). Here it reads [`RadarSlots`] where the features stage left them and writes
-//! the `[Hr, Wr, R]` activation the dense layers take.
+//! (BENCHMARKS.md). Here it writes the `[Hr, Wr, R]` activation the dense layers take.
 
 use rayon::prelude::*;
 
 use super::conv::{fit, with_thread_kept, Act, Kept, Pool};
 use super::header::Dense;
-use crate::model::input::RadarSlots;
+use crate::features::radar::{RadarGraph, SweepPairs, RADAR_FEATURE_DIM, RADAR_POINT_DIM};
+use crate::model::input::RADAR_FEATURE_SCALE;
 use crate::model::radar::RadarFeatures;
 
-thread_local! {
-    /// Each thread's hidden rows of the spatial MLP for one chunk of slots, or its
-    /// pre-activations of the temporal MLP for one chunk of cells.
-    static HIDDEN: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
+/// One band's working memory, kept per thread from one frame to the next.
+#[derive(Debug, Default)]
+struct Scratch {
+    /// Per cell of the band, its row in `pre` (`u32::MAX`: no slot yet).
+    local: Vec<u32>,
+    /// The band's cells with slots, in the order of their first slot.
+    cells: Vec<u32>,
+    /// Their temporal pre-activations `[cells, T]`.
+    pre: Vec<f32>,
+    /// One chunk's hidden rows and contributions, then the band's outputs.
+    rows: Vec<f32>,
 }
 
-/// Slots per parallel chunk of the spatial products (a chunk may span two sweeps).
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// Slots per product (a band's run of one sweep in pieces of at most this many).
 const SLOTS_PER_CHUNK: usize = 512;
 
-/// Active cells per parallel chunk of the per-cell sums and the temporal MLP's last layer.
-const CELLS_PER_CHUNK: usize = 512;
+/// Radar-grid rows per parallel task (4 × 100 cells on the compact preset: some 25 tasks, so
+/// that two threads stay even where the radar points crowd a few rows).
+const ROWS_PER_BAND: usize = 4;
 
 /// The radar module's weights in the native layout (burn's `[in, out]` linears as they are).
 #[derive(Debug, Clone)]
 pub struct NativeRadar {
-    /// Per sweep, `g^m`'s first layer `L1_m` (ReLU after it).
-    spatial: Vec<Dense>,
+    /// Per sweep, `g^m`'s first layer `L1_m` (ReLU after it), split by what its inputs
+    /// depend on.
+    spatial: Vec<FirstLayer>,
     /// Per sweep, `L2_m` folded into its block of `T1`: weights `W2_m · T1_m` `[H, T]`, bias
     /// `b2_m · T1_m` `[T]`.
     folded: Vec<Dense>,
@@ -54,11 +76,36 @@ pub struct NativeRadar {
     background: Vec<f32>,
     /// The output's buffer, reused from one frame to the next.
     pool: Pool,
-    /// Per thread's part of the slots, the sums of its slots' contributions to each active
-    /// cell's temporal pre-activation `[U, T]`, kept from one frame to the next.
-    accs: Kept<Vec<Vec<f32>>>,
-    /// The active cells' outputs `[U, R]`, kept.
-    fused: Kept<Vec<f32>>,
+    /// Every point's part of its sweep's first layer `[N, H]`, kept from one frame to the next.
+    per_point: Kept<Vec<f32>>,
+}
+
+/// One sweep's `L1_m` with its rows scaled by [`RADAR_FEATURE_SCALE`] (it reads the unscaled
+/// features), split: an edge's input is its point's features `(x, y, RCS, v_x, v_y)` — the
+/// same for every cell the point is associated with — and its offset `(dx, dy)` from the cell
+/// centre, so `L1_m(f) = point(f_i) + dx · w_dx + dy · w_dy`, the first part once per point.
+#[derive(Debug, Clone)]
+struct FirstLayer {
+    /// The five rows reading the point's features, with `L1_m`'s bias.
+    point: Dense,
+    /// The row reading `dx` `[H]`.
+    w_dx: Vec<f32>,
+    /// The row reading `dy` `[H]`.
+    w_dy: Vec<f32>,
+}
+
+impl FirstLayer {
+    fn new(l1: &Dense) -> FirstLayer {
+        let hd = l1.d_out;
+        let w: Vec<f32> = l1.w.chunks_exact(hd).zip(RADAR_FEATURE_SCALE).flat_map(|(row, s)| row.iter().map(move |v| v * s)).collect();
+        let p = RADAR_POINT_DIM;
+        FirstLayer { point: Dense::new(w[..p * hd].to_vec(), l1.b.clone(), p, hd), w_dx: w[p * hd..(p + 1) * hd].to_vec(), w_dy: w[(p + 1) * hd..].to_vec() }
+    }
+
+    /// Hidden width H.
+    fn width(&self) -> usize {
+        self.point.d_out
+    }
 }
 
 /// `L2`'s weights `[H, C]` times sweep m's block of `T1` `[C, T]`, and `L2`'s bias `[C]` times
@@ -80,6 +127,10 @@ impl NativeRadar {
     /// layers do not chain).
     pub(crate) fn from_burn(m: &RadarFeatures) -> Option<NativeRadar> {
         let layers = m.spatial.iter().map(|g| Some((Dense::from_burn(&g.l1)?, Dense::from_burn(&g.l2)?))).collect::<Option<Vec<_>>>()?;
+        // The split first layer reads the point's five features and the two offsets.
+        if RADAR_POINT_DIM + 2 != RADAR_FEATURE_DIM || layers.iter().any(|(l1, _)| l1.d_in != RADAR_FEATURE_DIM) {
+            return None;
+        }
         let (t1, t2) = (Dense::from_burn(&m.t1)?, Dense::from_burn(&m.t2)?);
         let c = layers.first().map_or(0, |(_, l2)| l2.d_out);
         let chained = !layers.is_empty() && layers.iter().all(|(l1, l2)| l1.d_out == l2.d_in && l2.d_out == c) && t1.d_in == layers.len() * c && t1.d_out == t2.d_in;
@@ -89,8 +140,8 @@ impl NativeRadar {
         let t = t1.d_out;
         let background = t2.forward(&t1.forward(&vec![0.0; t1.d_in], 1, true), 1, false);
         let folded = layers.iter().enumerate().map(|(i, (_, l2))| fold(l2, &t1.w[i * c * t..(i + 1) * c * t], t)).collect();
-        let spatial = layers.into_iter().map(|(l1, _)| l1).collect();
-        Some(NativeRadar { spatial, folded, t1_bias: t1.b, t2, background, pool: Pool::default(), accs: Default::default(), fused: Default::default() })
+        let spatial = layers.iter().map(|(l1, _)| FirstLayer::new(l1)).collect();
+        Some(NativeRadar { spatial, folded, t1_bias: t1.b, t2, background, pool: Pool::default(), per_point: Default::default() })
     }
 
     /// Output channels R.
@@ -103,114 +154,123 @@ impl NativeRadar {
         self.spatial.len()
     }
 
-    /// The module on one frame's slots → `[Hr, Wr, R]`. `None` when `slots` is not one frame of
-    /// this module's sweeps and edge-feature width.
-    pub fn forward(&self, slots: &RadarSlots) -> Option<Act> {
-        self.forward_marked(slots, &mut |_, _| {})
+    /// The module on one frame's radar graph (the features stage's points and per-sweep pairs
+    /// over its `(Hr, Wr)` grid, as [`crate::features::radar::build_graph_in`] makes them: each
+    /// slot's first five features its point's own) → `[Hr, Wr, R]`. `None` when the graph is
+    /// not this module's sweeps and widths, a pair's cell lies outside the grid or its point
+    /// outside its sweep, or a sweep's pairs are not in cell order.
+    pub fn forward(&self, graph: &RadarGraph) -> Option<Act> {
+        self.forward_marked(graph, &mut |_, _| {})
     }
 
-    /// [`Self::forward`] calling `mark("radar_module", step)` as each step ends (the background
-    /// fill, the spatial MLPs with the folded products summed per cell, the temporal MLP's
-    /// ReLU and last layer (`temporal_mlp`), the scatter), for per-step timing; the same
+    /// [`Self::forward`] calling `mark("radar_module", step)` as each step ends (`points`: every
+    /// point's part of the first layer; `bands`: the rest), for per-step timing; the same
     /// computation.
-    pub fn forward_marked(&self, slots: &RadarSlots, mark: &mut dyn FnMut(&'static str, &'static str)) -> Option<Act> {
-        let (batch, h, w) = slots.grid();
-        let ms = self.spatial.len();
-        if batch != 1 || slots.sweeps() != ms {
-            return None;
-        }
-        let d_in = self.spatial[0].d_in;
-        if (0..ms).any(|m| {
-            let (f, cell) = slots.sweep(m);
-            f.len() != cell.len() * d_in
-        }) {
-            return None;
-        }
+    pub fn forward_marked(&self, graph: &RadarGraph, mark: &mut dyn FnMut(&'static str, &'static str)) -> Option<Act> {
+        let runs = self.point_runs(graph)?;
+        let (pairs, (h, w)) = (&graph.pairs, graph.grid);
+        let (points, n_points) = (&graph.points.data, graph.point_sweep.data.len());
+        let hd = self.spatial[0].width();
         let (t, r) = (self.t1_bias.len(), self.t2.d_out);
-        let cells = slots.active_cells();
-        let u = cells.len();
-        // Every cell first takes the background, as burn's dense fill does.
+        // Every point's part of its sweep's first layer, once (not once per cell it reaches).
+        let mut per_point = self.per_point.take();
+        fit(&mut per_point, n_points * hd);
+        for (l, &(lo, hi)) in self.spatial.iter().zip(&runs) {
+            l.point.forward_to(&points[lo * RADAR_POINT_DIM..hi * RADAR_POINT_DIM], hi - lo, false, &mut per_point[lo * hd..hi * hd]);
+        }
+        mark("radar_module", "points");
+        let per_point_ref = &per_point;
         let mut out = self.pool.act(h, w, r);
-        for px in out.data.chunks_exact_mut(r) {
-            super::conv::copy_run(px, &self.background);
-        }
-        mark("radar_module", "background");
-        if u == 0 {
-            return Some(out);
-        }
-        // Spatial: every slot's hidden row and its folded contribution, the slots of all sweeps
-        // (sweep-major, slot order) in one contiguous part per thread, each part in chunks; each
-        // chunk's contributions are added at once into the part's own `[U, T]` pre-activation
-        // buffer (≈ 0.5 MB on the compact preset: it stays in the thread's L2, where a `[S, T]`
-        // buffer of every slot's row, gathered per cell afterwards, was a scattered read of
-        // 1.8 MB).
-        let total: usize = (0..ms).map(|m| slots.sweep(m).1.len()).sum();
-        let parts = rayon::current_num_threads().clamp(1, total.div_ceil(SLOTS_PER_CHUNK).max(1));
-        let per_part = total.div_ceil(parts);
-        let mut accs = self.accs.take();
-        accs.resize_with(parts, Vec::new);
-        accs.par_iter_mut().enumerate().for_each(|(pi, acc)| {
-            fit(acc, u * t);
-            acc.fill(0.0);
-            let (part_lo, part_hi) = (pi * per_part, ((pi + 1) * per_part).min(total));
-            with_thread_kept(&HIDDEN, |buf| {
-                let (mut g, mut first) = (part_lo, 0); // g: next slot, first: the sweep's first slot
-                for m in 0..ms {
-                    let (f, cell) = slots.sweep(m);
-                    let last = first + cell.len();
-                    while g < last && g < part_hi {
-                        let (lo, hi) = (g - first, (g + SLOTS_PER_CHUNK).min(last).min(part_hi) - first);
-                        let n = hi - lo;
-                        // [n, H] hidden rows, then [n, T] contributions, in the thread's buffer.
-                        let hd = self.spatial[m].d_out;
-                        fit(buf, n * (hd + t));
-                        let (hidden, contrib) = buf.split_at_mut(n * hd);
-                        self.spatial[m].forward_to(&f[lo * d_in..hi * d_in], n, true, hidden);
+        let band_len = ROWS_PER_BAND * w.max(1);
+        // Each band of grid rows on its own: its background, then its cells with slots.
+        out.data.par_chunks_mut(band_len * r).enumerate().for_each(|(bi, dst)| {
+            for px in dst.chunks_exact_mut(r) {
+                super::conv::copy_run(px, &self.background);
+            }
+            let (p0, p1) = (bi * band_len, bi * band_len + dst.len() / r);
+            // Each sweep's slots in this band: a run of its (cell-ordered) slots.
+            let slots: Vec<(usize, usize)> = pairs.iter().map(|p| (p.cell.partition_point(|&c| (c as usize) < p0), p.cell.partition_point(|&c| (c as usize) < p1))).collect();
+            if slots.iter().all(|(lo, hi)| lo == hi) {
+                return;
+            }
+            with_thread_kept(&SCRATCH, |s| {
+                let Scratch { local, cells, pre, rows } = s;
+                local.clear();
+                local.resize(p1 - p0, u32::MAX);
+                cells.clear();
+                pre.clear();
+                for (m, (p, &(lo, hi))) in pairs.iter().zip(&slots).enumerate() {
+                    let l = &self.spatial[m];
+                    for c0 in (lo..hi).step_by(SLOTS_PER_CHUNK) {
+                        let c1 = (c0 + SLOTS_PER_CHUNK).min(hi);
+                        let n = c1 - c0;
+                        // [n, H] hidden rows (the point's part plus the offset's, ReLU), then
+                        // [n, T] contributions, in the thread's buffer.
+                        fit(rows, n * (hd + t));
+                        let (hidden, contrib) = rows.split_at_mut(n * hd);
+                        let edges = p.point[c0..c1].iter().zip(p.features[c0 * RADAR_FEATURE_DIM..c1 * RADAR_FEATURE_DIM].chunks_exact(RADAR_FEATURE_DIM));
+                        for (z, (&i, f)) in hidden.chunks_exact_mut(hd).zip(edges) {
+                            let (dx, dy) = (f[RADAR_POINT_DIM], f[RADAR_POINT_DIM + 1]);
+                            let own = &per_point_ref[i as usize * hd..][..hd];
+                            for (((z, &a), &bx), &by) in z.iter_mut().zip(own).zip(&l.w_dx).zip(&l.w_dy) {
+                                *z = (a + dx * bx + dy * by).max(0.0);
+                            }
+                        }
                         self.folded[m].forward_to(hidden, n, false, &mut contrib[..n * t]);
-                        for (row, &a) in contrib.chunks_exact(t).zip(&cell[lo..hi]) {
-                            let dst = &mut acc[a as usize * t..(a as usize + 1) * t];
+                        for (row, &cell) in contrib.chunks_exact(t).zip(&p.cell[c0..c1]) {
+                            let at = &mut local[cell as usize - p0];
+                            if *at == u32::MAX {
+                                *at = cells.len() as u32;
+                                cells.push(cell);
+                                pre.extend_from_slice(&self.t1_bias);
+                            }
+                            let dst = &mut pre[*at as usize * t..][..t];
                             for (d, v) in dst.iter_mut().zip(row) {
                                 *d += *v;
                             }
                         }
-                        g += n;
                     }
-                    first = last;
+                }
+                // The band's cells with slots: ReLU, T2, each into its pixel.
+                for v in pre.iter_mut() {
+                    *v = v.max(0.0);
+                }
+                let nc = cells.len();
+                fit(rows, nc * r);
+                self.t2.forward_to(pre, nc, false, &mut rows[..nc * r]);
+                for (y, &cell) in rows.chunks_exact(r).zip(cells.iter()) {
+                    super::conv::copy_run(&mut dst[(cell as usize - p0) * r..][..r], y);
                 }
             });
         });
-        mark("radar_module", "spatial_mlps");
-        // Per chunk of active cells, in parallel: each cell's pre-activation (T1's bias plus the
-        // parts' sums), its ReLU, and T2, into the kept output.
-        let mut fused = self.fused.take();
-        fit(&mut fused, u * r);
-        let accs_ref = &accs;
-        fused.par_chunks_mut(CELLS_PER_CHUNK * r).enumerate().for_each(|(ci, dst)| {
-            let (c0, n) = (ci * CELLS_PER_CHUNK, dst.len() / r);
-            with_thread_kept(&HIDDEN, |pre| {
-                fit(pre, n * t);
-                for (i, row) in pre.chunks_exact_mut(t).enumerate() {
-                    row.copy_from_slice(&self.t1_bias);
-                    for acc in accs_ref {
-                        for (d, v) in row.iter_mut().zip(&acc[(c0 + i) * t..(c0 + i + 1) * t]) {
-                            *d += *v;
-                        }
-                    }
-                    for v in row.iter_mut() {
-                        *v = v.max(0.0);
-                    }
-                }
-                self.t2.forward_to(pre, n, false, dst);
-            });
-        });
-        self.accs.put(accs);
-        mark("radar_module", "temporal_mlp");
-        for (row, &flat) in fused.chunks_exact(r).zip(cells) {
-            super::conv::copy_run(&mut out.data[flat as usize * r..][..r], row);
-        }
-        self.fused.put(fused);
-        mark("radar_module", "scatter");
+        self.per_point.put(per_point);
+        mark("radar_module", "bands");
         Some(out)
+    }
+
+    /// True when [`Self::forward`] takes `graph` (its sweeps and widths are this module's, its
+    /// pairs in cell order, inside the grid, each with a point of its own sweep).
+    pub fn accepts(&self, graph: &RadarGraph) -> bool {
+        self.point_runs(graph).is_some()
+    }
+
+    /// Each sweep's points, a run of the graph's rows; `None` when the graph is not one
+    /// [`Self::forward`] takes.
+    fn point_runs(&self, graph: &RadarGraph) -> Option<Vec<(usize, usize)>> {
+        let (pairs, (h, w)) = (&graph.pairs, graph.grid);
+        let (points, sweep_of) = (&graph.points.data, &graph.point_sweep.data);
+        if pairs.len() != self.spatial.len() || points.len() != sweep_of.len() * RADAR_POINT_DIM || !sweep_of.is_sorted() {
+            return None;
+        }
+        let runs: Vec<(usize, usize)> = (0..pairs.len()).map(|m| (sweep_of.partition_point(|&s| (s as usize) < m), sweep_of.partition_point(|&s| (s as usize) <= m))).collect();
+        let fits = |p: &SweepPairs, &(lo, hi): &(usize, usize)| {
+            p.features.len() == p.cell.len() * RADAR_FEATURE_DIM
+                && p.point.len() == p.cell.len()
+                && p.cell.last().is_none_or(|&c| (c as usize) < h * w)
+                && p.cell.is_sorted()
+                && p.point.iter().all(|&i| i >= 0 && (lo..hi).contains(&(i as usize)))
+        };
+        pairs.iter().zip(&runs).all(|(p, r)| fits(p, r)).then_some(runs)
     }
 
     /// Gives an output back for the next frame to reuse.
@@ -221,12 +281,26 @@ impl NativeRadar {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::features::Tensor as Raster;
+    use crate::model::input::RadarSlots;
     use crate::model::radar::RadarFeaturesConfig;
     use burn::prelude::*;
 
-    /// Random slots over a 9 × 11 grid, three sweeps (one of them empty), several slots per cell
-    /// in some cells, and a frame of more slots than one chunk of the products: the module equals burn's within 1e-5 everywhere, background cells included;
-    /// no slots at all gives the background alone.
+    /// A radar graph of these points (`[N, 5]` flat, each one's sweep) and pairs, without its
+    /// dense tensors (as a run builds it).
+    fn graph_of(points: Vec<f32>, point_sweep: Vec<i32>, pairs: Vec<SweepPairs>, grid: (usize, usize)) -> RadarGraph {
+        let n = point_sweep.len();
+        let cells_associated = pairs.iter().map(|p| p.cell.chunk_by(|a, b| a == b).count()).sum();
+        fn empty<T>() -> Raster<T> {
+            Raster { shape: vec![0], data: Vec::new() }
+        }
+        RadarGraph { points: Raster { shape: vec![n, 5], data: points }, point_sweep: Raster { shape: vec![n], data: point_sweep }, index: empty(), features: empty(), pairs, grid, cells_associated }
+    }
+
+    /// Random pairs over a 9 × 11 grid (three bands of rows), three sweeps (one of them empty in
+    /// some cases), several slots per cell in some cells, a band with more slots of one sweep
+    /// than one product takes: the module equals burn's on the same slots within 1e-5
+    /// everywhere, background cells included; no slots at all gives the background alone.
     #[test]
     fn radar_module_equals_burns() {
         let d = Device::flex();
@@ -239,17 +313,41 @@ mod tests {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (state >> 33) as usize
         };
-        // The second case spans several chunks of the slot products, one of them across two sweeps.
-        for slots_per_sweep in [[40, 0, 17], [700, 390, 9], [0, 0, 0]] {
-            let mut slots = RadarSlots::new(1, 3, h, w);
+        // Per sweep: slot count and the cells they fall in (0..30: crowded, several slots per
+        // cell; the whole grid otherwise). The second case's first sweep gives a band more
+        // slots than one product (a band's run in two pieces); the third has a sweep without
+        // slots; the fourth none at all.
+        for (slots_per_sweep, spread) in [([40, 0, 17], 30), ([1500, 390, 9], h * w), ([200, 150, 0], 30), ([0, 0, 0], 30)] {
+            // Each sweep's points (17 of them, random features), each slot one of its sweep's
+            // points with a random offset.
+            let (mut points, mut point_sweep) = (Vec::new(), Vec::new());
+            let mut pairs = Vec::new();
             for (m, &n) in slots_per_sweep.iter().enumerate() {
-                for _ in 0..n {
-                    let cell = next() % 30; // crowded: several slots per cell
-                    let f: Vec<f32> = (0..7).map(|_| (next() % 2000) as f32 / 40.0 - 25.0).collect();
-                    slots.push(0, m, cell, &f);
+                let first = point_sweep.len();
+                for _ in 0..17 {
+                    points.extend((0..5).map(|_| (next() % 2000) as f32 / 40.0 - 25.0));
+                    point_sweep.push(m as i32);
+                }
+                let mut cell: Vec<u32> = (0..n).map(|_| (next() % spread) as u32).collect();
+                cell.sort_unstable();
+                let point: Vec<i32> = (0..n).map(|_| (first + next() % 17) as i32).collect();
+                let features = point.iter().flat_map(|&i| {
+                    let mut f = points[i as usize * 5..][..5].to_vec();
+                    f.extend([(next() % 400) as f32 / 40.0 - 5.0, (next() % 400) as f32 / 40.0 - 5.0]);
+                    f
+                });
+                pairs.push(SweepPairs { cell, point: point.clone(), features: features.collect() });
+            }
+            let graph = graph_of(points, point_sweep, pairs, (h, w));
+            let pairs = &graph.pairs;
+            // burn's module on the same slots, as the runtime's input builder gives them.
+            let mut slots = RadarSlots::new(1, 3, h, w);
+            for (m, p) in pairs.iter().enumerate() {
+                for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(7)) {
+                    slots.push(0, m, cell as usize, f);
                 }
             }
-            let got = native.forward(&slots).expect("one frame");
+            let got = native.forward(&graph).expect("this module's sweeps");
             assert_eq!((got.h, got.w, got.c), (h, w, 5));
             let want = module.forward(&slots.clone().into_batch(&d)).into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
             let chw = got.to_chw();
@@ -268,12 +366,35 @@ mod tests {
                 }
             }
             assert_eq!(differing > 0, !active.is_empty(), "{differing} of {} active cells differ from the background", active.len());
-            // The next case (no slots) gets this output's buffer back as it is: none of these
-            // values may survive into it.
+            // The next case gets this output's buffer back as it is: none of these values may
+            // survive into it.
             native.recycle(got);
         }
-        // Not one frame, or not this module's sweeps: refused.
-        assert!(native.forward(&RadarSlots::new(2, 3, h, w)).is_none());
-        assert!(native.forward(&RadarSlots::new(1, 4, h, w)).is_none());
+        // Not this module's sweeps, a slot without its seven features or its point, a cell
+        // outside the grid, cells out of order, a point of another sweep: refused.
+        let ok = || {
+            let one = |cell: Vec<u32>, point: Vec<i32>| SweepPairs { features: vec![0.5; 7 * cell.len()], cell, point };
+            let pairs = vec![one(vec![3, 5], vec![0, 1]), one(vec![], vec![]), one(vec![0], vec![2])];
+            graph_of(vec![0.5; 15], vec![0, 0, 2], pairs, (h, w))
+        };
+        assert!(native.forward(&ok()).is_some());
+        let mut g = ok();
+        g.pairs.pop();
+        assert!(native.forward(&g).is_none());
+        let mut g = ok();
+        g.pairs[0].features.pop();
+        assert!(native.forward(&g).is_none());
+        let mut g = ok();
+        g.pairs[0].point.pop();
+        assert!(native.forward(&g).is_none());
+        let mut g = ok();
+        g.pairs[2].cell[0] = (h * w) as u32;
+        assert!(native.forward(&g).is_none());
+        let mut g = ok();
+        g.pairs[0].cell = vec![5, 3];
+        assert!(native.forward(&g).is_none());
+        let mut g = ok();
+        g.pairs[2].point[0] = 1;
+        assert!(native.forward(&g).is_none());
     }
 }
