@@ -268,6 +268,24 @@ fn main() {
         println!();
         println!("Native engine: then the boxes decoded at the pipeline's score threshold and the trajectory header on their {} ROIs, as `Pipeline::run`'s network stage does (rows `decode` and `header`).", rois_seen.get());
     }
+    // The native radar module on its own (in the forward it runs beside the first stems, so
+    // the table shows the two together): its steps' medians.
+    if let Some(m) = native.as_ref().and_then(|n| n.radar()) {
+        let mut steps: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
+        for _ in 0..args.iters {
+            let mut t = Instant::now();
+            let out = m.forward_marked(&inputs.radar, &mut |_, step| {
+                let now = Instant::now();
+                steps.entry(step).or_default().push((now - t).as_secs_f64() * 1e3);
+                t = now;
+            });
+            if let Some(a) = out {
+                m.recycle(a);
+            }
+        }
+        println!();
+        println!("The radar module alone (`NativeRadar::forward_marked`, {} slots): {}", inputs.radar.pairs.iter().map(|p| p.len()).sum::<usize>(), steps.iter().map(|(k, v)| format!("{k} {:.3} ms", median(v))).collect::<Vec<_>>().join(", "));
+    }
     println!();
     println!("| layer | op | median ms | mean ms | share | MFLOP | GFLOP/s | {} conv path |", args.engine);
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | --- |");

@@ -53,6 +53,14 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
+/// Makes `v` at least `len` long (it never shrinks: a buffer used for rows of varying counts is
+/// not zero-filled again each time it is used for more of them; callers slice what they use).
+fn grow(v: &mut Vec<f32>, len: usize) {
+    if v.len() < len {
+        v.resize(len, 0.0);
+    }
+}
+
 /// Slots per product (a band's run of one sweep in pieces of at most this many).
 const SLOTS_PER_CHUNK: usize = 512;
 
@@ -206,8 +214,8 @@ impl NativeRadar {
                         let n = c1 - c0;
                         // [n, H] hidden rows (the point's part plus the offset's, ReLU), then
                         // [n, T] contributions, in the thread's buffer.
-                        fit(rows, n * (hd + t));
-                        let (hidden, contrib) = rows.split_at_mut(n * hd);
+                        grow(rows, n * (hd + t));
+                        let (hidden, contrib) = rows[..n * (hd + t)].split_at_mut(n * hd);
                         let edges = p.point[c0..c1].iter().zip(p.features[c0 * RADAR_FEATURE_DIM..c1 * RADAR_FEATURE_DIM].chunks_exact(RADAR_FEATURE_DIM));
                         for (z, (&i, f)) in hidden.chunks_exact_mut(hd).zip(edges) {
                             let (dx, dy) = (f[RADAR_POINT_DIM], f[RADAR_POINT_DIM + 1]);
@@ -236,7 +244,7 @@ impl NativeRadar {
                     *v = v.max(0.0);
                 }
                 let nc = cells.len();
-                fit(rows, nc * r);
+                grow(rows, nc * r);
                 self.t2.forward_to(pre, nc, false, &mut rows[..nc * r]);
                 for (y, &cell) in rows.chunks_exact(r).zip(cells.iter()) {
                     super::conv::copy_run(&mut dst[(cell as usize - p0) * r..][..r], y);
