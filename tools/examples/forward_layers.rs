@@ -55,10 +55,10 @@ struct Args {
     #[arg(long)]
     json: Option<PathBuf>,
     /// The dense forward's engine: `burn` (`LiRaNet::forward_profiled`, burn-flex) or `native`
-    /// (`NativeDense::forward_bev_marked`, the runtime's CPU default: the radar slots' gathering
-    /// and module, the layout conversion, every layer, then the detection map back to
+    /// (`NativeDense::forward_bev_marked`, the runtime's CPU default: the layout conversion, the
+    /// radar module beside the first stems, every layer, then the detection map back to
     /// channels-first as `Pipeline::run` reads it, and the rest of the run's network stage: the
-    /// boxes decoded and the trajectory header on their ROIs).
+    /// boxes decoded and the trajectory header on their ROIs; and the radar module alone).
     #[arg(long, default_value = "burn", value_parser = ["burn", "native"])]
     engine: String,
 }

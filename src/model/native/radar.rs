@@ -141,7 +141,7 @@ impl NativeRadar {
         }
         let (t1, t2) = (Dense::from_burn(&m.t1)?, Dense::from_burn(&m.t2)?);
         let c = layers.first().map_or(0, |(_, l2)| l2.d_out);
-        let chained = !layers.is_empty() && layers.iter().all(|(l1, l2)| l1.d_out == l2.d_in && l2.d_out == c) && t1.d_in == layers.len() * c && t1.d_out == t2.d_in;
+        let chained = !layers.is_empty() && layers.iter().all(|(l1, l2)| l1.d_out > 0 && l1.d_out == l2.d_in && l2.d_out == c) && t1.d_in == layers.len() * c && t1.d_out == t2.d_in && t2.d_out > 0;
         if !chained {
             return None;
         }
