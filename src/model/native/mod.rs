@@ -164,8 +164,9 @@ enum RadarIn<'a> {
     None,
     /// The module's output, computed by the caller.
     Ready(&'a Act),
-    /// The module on this graph, run here beside the first stems.
-    Graph(&'a NativeRadar, &'a crate::features::radar::RadarGraph),
+    /// The module on this graph (checked: each sweep's run of points), run here beside the
+    /// first stems.
+    Graph(&'a NativeRadar, &'a crate::features::radar::RadarGraph, Vec<(usize, usize)>),
 }
 
 /// The dense network's outputs, channels-last.
@@ -292,7 +293,7 @@ impl NativeDense {
         // The radar module on the graph as the features stage left it (none when the inputs
         // were built with radar off, or for another module's sweeps).
         let radar = match &self.radar {
-            Some(module) if inputs.radar.sweeps() > 0 && module.accepts(&inputs.radar) => RadarIn::Graph(module, &inputs.radar),
+            Some(module) if inputs.radar.sweeps() > 0 => module.point_runs(&inputs.radar).map_or(RadarIn::None, |runs| RadarIn::Graph(module, &inputs.radar, runs)),
             _ => RadarIn::None,
         };
         let (l, m) = (&inputs.lidar, &inputs.map);
@@ -343,12 +344,12 @@ impl NativeDense {
             // The radar module beside the first two stems (neither reads the other's output):
             // each is split across the threads, and what one leaves idle (the radar bands'
             // uneven ends, the stems' row bands) the other's tasks fill.
-            RadarIn::Graph(module, graph) => {
+            RadarIn::Graph(module, graph, ref runs) => {
                 let stems = |x1: &mut Act| {
                     self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
                     self.map[0].forward_into(xm.view(), x1, l1c);
                 };
-                let (out, ()) = rayon::join(|| module.forward(graph).expect("a graph the module accepts"), || stems(&mut x1));
+                let (out, ()) = rayon::join(|| module.forward_checked(graph, runs, &mut |_, _| {}), || stems(&mut x1));
                 mark("stems+radar_module", "overlapped");
                 Some((module, out))
             }

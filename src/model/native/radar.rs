@@ -39,6 +39,8 @@ use crate::model::radar::RadarFeatures;
 /// One band's working memory, kept per thread from one frame to the next.
 #[derive(Debug, Default)]
 struct Scratch {
+    /// Per sweep, the band's run of its slots.
+    slots: Vec<(usize, usize)>,
     /// Per cell of the band, its row in `pre` (`u32::MAX`: no slot yet).
     local: Vec<u32>,
     /// The band's cells with slots, in the order of their first slot.
@@ -176,6 +178,12 @@ impl NativeRadar {
     /// computation.
     pub fn forward_marked(&self, graph: &RadarGraph, mark: &mut dyn FnMut(&'static str, &'static str)) -> Option<Act> {
         let runs = self.point_runs(graph)?;
+        Some(self.forward_checked(graph, &runs, mark))
+    }
+
+    /// [`Self::forward_marked`] on a graph already checked: `runs` is what
+    /// [`Self::point_runs`] gave for it.
+    pub(crate) fn forward_checked(&self, graph: &RadarGraph, runs: &[(usize, usize)], mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
         let (pairs, (h, w)) = (&graph.pairs, graph.grid);
         let (points, n_points) = (&graph.points.data, graph.point_sweep.data.len());
         let hd = self.spatial[0].width();
@@ -183,7 +191,7 @@ impl NativeRadar {
         // Every point's part of its sweep's first layer, once (not once per cell it reaches).
         let mut per_point = self.per_point.take();
         fit(&mut per_point, n_points * hd);
-        for (l, &(lo, hi)) in self.spatial.iter().zip(&runs) {
+        for (l, &(lo, hi)) in self.spatial.iter().zip(runs) {
             l.point.forward_to(&points[lo * RADAR_POINT_DIM..hi * RADAR_POINT_DIM], hi - lo, false, &mut per_point[lo * hd..hi * hd]);
         }
         mark("radar_module", "points");
@@ -196,18 +204,19 @@ impl NativeRadar {
                 super::conv::copy_run(px, &self.background);
             }
             let (p0, p1) = (bi * band_len, bi * band_len + dst.len() / r);
-            // Each sweep's slots in this band: a run of its (cell-ordered) slots.
-            let slots: Vec<(usize, usize)> = pairs.iter().map(|p| (p.cell.partition_point(|&c| (c as usize) < p0), p.cell.partition_point(|&c| (c as usize) < p1))).collect();
-            if slots.iter().all(|(lo, hi)| lo == hi) {
-                return;
-            }
             with_thread_kept(&SCRATCH, |s| {
-                let Scratch { local, cells, pre, rows } = s;
+                let Scratch { slots, local, cells, pre, rows } = s;
+                // Each sweep's slots in this band: a run of its (cell-ordered) slots.
+                slots.clear();
+                slots.extend(pairs.iter().map(|p| (p.cell.partition_point(|&c| (c as usize) < p0), p.cell.partition_point(|&c| (c as usize) < p1))));
+                if slots.iter().all(|(lo, hi)| lo == hi) {
+                    return;
+                }
                 local.clear();
                 local.resize(p1 - p0, u32::MAX);
                 cells.clear();
                 pre.clear();
-                for (m, (p, &(lo, hi))) in pairs.iter().zip(&slots).enumerate() {
+                for (m, (p, &(lo, hi))) in pairs.iter().zip(slots.iter()).enumerate() {
                     let l = &self.spatial[m];
                     for c0 in (lo..hi).step_by(SLOTS_PER_CHUNK) {
                         let c1 = (c0 + SLOTS_PER_CHUNK).min(hi);
@@ -253,18 +262,13 @@ impl NativeRadar {
         });
         self.per_point.put(per_point);
         mark("radar_module", "bands");
-        Some(out)
-    }
-
-    /// True when [`Self::forward`] takes `graph` (its sweeps and widths are this module's, its
-    /// pairs in cell order, inside the grid, each with a point of its own sweep).
-    pub fn accepts(&self, graph: &RadarGraph) -> bool {
-        self.point_runs(graph).is_some()
+        out
     }
 
     /// Each sweep's points, a run of the graph's rows; `None` when the graph is not one
-    /// [`Self::forward`] takes.
-    fn point_runs(&self, graph: &RadarGraph) -> Option<Vec<(usize, usize)>> {
+    /// [`Self::forward`] takes (its sweeps and widths not this module's, its pairs out of cell
+    /// order, outside the grid, or with a point of another sweep).
+    pub(crate) fn point_runs(&self, graph: &RadarGraph) -> Option<Vec<(usize, usize)>> {
         let (pairs, (h, w)) = (&graph.pairs, graph.grid);
         let (points, sweep_of) = (&graph.points.data, &graph.point_sweep.data);
         if pairs.len() != self.spatial.len() || points.len() != sweep_of.len() * RADAR_POINT_DIM || !sweep_of.is_sorted() {
