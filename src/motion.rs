@@ -7,7 +7,7 @@
 //! compensated radial velocity `v_r + v_sensor · u` (the target's own velocity along the ray `u`),
 //! expressed as the 2D vector `v · u_xy` in the reference frame.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Vector3;
 
 use crate::buffer::{PoseBuffer, StoredLidar, StoredRadar};
 use crate::error::Result;
@@ -62,29 +62,40 @@ pub fn radar_to_reference(
     out: &mut RadarSweepPoints,
 ) -> Result<()> {
     let ref_inv = reference.inverse();
+    let n: usize = frames.iter().map(|f| f.points.len()).sum();
+    for v in [&mut out.x, &mut out.y, &mut out.rcs, &mut out.vx, &mut out.vy, &mut out.age_s] {
+        v.reserve(n);
+    }
     for f in frames {
         let cap = capture_pose(poses, f.timestamp_us, &f.pose_at_push);
         let to_ref = ref_inv * cap;
-        // Sensor velocity in the world frame: v + ω × (R · r_mount).
-        let v_sensor = if f.compensated {
+        // Sensor velocity in the world frame: v + ω × (R · r_mount); its component along a ray
+        // `u` given in the vehicle frame is `(Rᵀ · v_sensor) · u`, so the velocity goes into the
+        // vehicle frame once per frame, not each ray into the world.
+        let v_vehicle = if f.compensated {
             Vector3::zeros()
         } else {
             let m = poses.motion_at(f.timestamp_us, velocity_window_s)?;
-            m.linear + m.angular.cross(&(cap.rotation * f.mount))
+            cap.rotation.inverse_transform_vector(&(m.linear + m.angular.cross(&(cap.rotation * f.mount))))
         };
+        // The frame's rotation into the reference frame as a matrix, once per frame (a
+        // quaternion per point costs some three times the multiplications).
+        let (r, t) = (to_ref.rotation.to_rotation_matrix().into_inner(), to_ref.translation.vector);
         let age = ((t_ref - f.timestamp_us) as f64 * 1e-6) as f32;
-        for i in 0..f.points.len() {
-            let p = to_ref * Point3::new(f.points.x[i] as f64, f.points.y[i] as f64, f.points.z[i] as f64);
-            let r = f.rays[i];
-            let u_vehicle = Vector3::new(r[0] as f64, r[1] as f64, r[2] as f64);
-            let u_world = cap.rotation * u_vehicle;
-            let v = f.radial_velocity[i] as f64 + v_sensor.dot(&u_world);
-            let u_ref = to_ref.rotation * u_vehicle;
+        let pts = &f.points;
+        for i in 0..pts.len() {
+            let p = r * Vector3::new(pts.x[i] as f64, pts.y[i] as f64, pts.z[i] as f64) + t;
+            let u = f.rays[i];
+            let u_vehicle = Vector3::new(u[0] as f64, u[1] as f64, u[2] as f64);
+            let v = f.radial_velocity[i] as f64 + v_vehicle.dot(&u_vehicle);
+            // Only the ray's x and y in the reference frame are used.
+            let row = |k: usize| r[(k, 0)] * u_vehicle.x + r[(k, 1)] * u_vehicle.y + r[(k, 2)] * u_vehicle.z;
+            let (ux, uy) = (row(0), row(1));
             out.x.push(p.x as f32);
             out.y.push(p.y as f32);
-            out.rcs.push(f.points.value[i]);
-            out.vx.push((v * u_ref.x) as f32);
-            out.vy.push((v * u_ref.y) as f32);
+            out.rcs.push(pts.value[i]);
+            out.vx.push((v * ux) as f32);
+            out.vy.push((v * uy) as f32);
             out.age_s.push(age);
         }
     }
@@ -97,7 +108,7 @@ mod tests {
     use crate::buffer::us;
     use crate::geometry::pose_xy_yaw;
     use crate::sensors::{Points, RadarFrame};
-    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+    use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
     use std::sync::Arc;
 
     /// Ego at 10 m/s yawing at 0.3 rad/s (a circle of radius 33.3 m), poses at 100 Hz.

@@ -10,7 +10,9 @@
 //! Criterion reports the mean/median of its samples; every single run is also recorded, and the
 //! per-run p50 / p99 are printed and written to
 //! `target/criterion/liranet_run_compact/<variant>/percentiles.json`.
-//! Run: `cargo bench -p liranet-tools --bench run && python3 scripts/bench_medians.py`.
+//! Run: `cargo bench -p liranet-tools --bench run && python3 scripts/bench_medians.py`; the
+//! radar on / off comparison by turns alone: `cargo bench -p liranet-tools --bench run --
+//! interleaved` (a filter that no criterion variant matches).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use liranet::Config;
@@ -109,6 +111,10 @@ fn bench(c: &mut Criterion) {
                 total
             })
         });
+        if runs.is_empty() {
+            // Filtered out (`--bench interleaved`: the by-turns comparison alone).
+            continue;
+        }
         runs.sort_by(f64::total_cmp);
         let (p50, p99) = (percentile(&runs, 0.5), percentile(&runs, 0.99));
         let stage = |i: usize| {
@@ -141,7 +147,9 @@ fn bench(c: &mut Criterion) {
         summary.push(p50);
     }
     g.finish();
-    println!("liranet_run_compact: radar on / off p50 ratio {:.3}; burn / native engine (radar on) {:.3}", summary[0] / summary[1], summary[2] / summary[0]);
+    if summary.len() == 3 {
+        println!("liranet_run_compact: radar on / off p50 ratio {:.3}; burn / native engine (radar on) {:.3}", summary[0] / summary[1], summary[2] / summary[0]);
+    }
     interleaved(&root, &scene);
 }
 
@@ -161,11 +169,15 @@ fn interleaved(root: &Path, scene: &Scene) {
     };
     let mut sides = [side(true, "liranet-compact.safetensors"), side(false, "liranet-compact-radar-off.safetensors")];
     let mut times = [Vec::with_capacity(FRAMES), Vec::with_capacity(FRAMES)];
+    // Per side: each run's features, network and decode times (ms) and its vehicles.
+    let mut stages: [Vec<[f64; 4]>; 2] = [Vec::with_capacity(FRAMES), Vec::with_capacity(FRAMES)];
     let time = |rp: &mut Replayer<'_>| {
         let t = rp.next_frame();
         let t0 = Instant::now();
-        black_box(rp.pipeline.run(t).expect("run"));
-        t0.elapsed().as_secs_f64() * 1e3
+        let out = black_box(rp.pipeline.run(t).expect("run"));
+        let dt = t0.elapsed().as_secs_f64() * 1e3;
+        let tm = &out.timings;
+        (dt, [tm.features_ms, tm.network_ms, tm.decode_ms, out.detections.len() as f64])
     };
     for _ in 0..20 {
         time(&mut sides[0]);
@@ -174,8 +186,9 @@ fn interleaved(root: &Path, scene: &Scene) {
     for i in 0..FRAMES {
         let order = if i % 2 == 0 { [0, 1] } else { [1, 0] };
         for s in order {
-            let dt = time(&mut sides[s]);
+            let (dt, st) = time(&mut sides[s]);
             times[s].push(dt);
+            stages[s].push(st);
         }
     }
     let mut per_frame: Vec<f64> = times[0].iter().zip(&times[1]).map(|(a, b)| a / b).collect();
@@ -189,6 +202,18 @@ fn interleaved(root: &Path, scene: &Scene) {
     let (on99, off99) = (p(&times[0], 0.99), p(&times[1], 0.99));
     let pf = percentile(&per_frame, 0.5);
     println!("liranet_run_compact interleaved ({FRAMES} frames each, by turns): radar on p50 {on50:.2} ms (p99 {on99:.2}), radar off p50 {off50:.2} ms (p99 {off99:.2}); on / off p50 ratio {:.3}, median per-frame ratio {pf:.3}", on50 / off50);
+    let stage = |s: usize, k: usize| p(&stages[s].iter().map(|v| v[k]).collect::<Vec<_>>(), 0.5);
+    println!(
+        "liranet_run_compact interleaved, stage medians (radar on / off): features {:.2} / {:.2} ms, network {:.2} / {:.2} ms, decode {:.2} / {:.2} ms; vehicles a run {:.0} / {:.0}",
+        stage(0, 0),
+        stage(1, 0),
+        stage(0, 1),
+        stage(1, 1),
+        stage(0, 2),
+        stage(1, 2),
+        stage(0, 3),
+        stage(1, 3)
+    );
     let dir = root.join("target/criterion/liranet_run_compact");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(

@@ -61,6 +61,10 @@ struct Args {
     /// boxes decoded and the trajectory header on their ROIs; and the radar module alone).
     #[arg(long, default_value = "burn", value_parser = ["burn", "native"])]
     engine: String,
+    /// Runs of the native radar module alone after the forwards (default: `--iters`; a large
+    /// count with `--iters 1` makes a loop of the module alone for `perf record`).
+    #[arg(long)]
+    radar_iters: Option<usize>,
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -272,7 +276,7 @@ fn main() {
     // the table shows the two together): its steps' medians.
     if let Some(m) = native.as_ref().and_then(|n| n.radar()) {
         let mut steps: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
-        for _ in 0..args.iters {
+        for _ in 0..args.radar_iters.unwrap_or(args.iters) {
             let mut t = Instant::now();
             let out = m.forward_marked(&inputs.radar, &mut |_, step| {
                 let now = Instant::now();
@@ -284,7 +288,7 @@ fn main() {
             }
         }
         println!();
-        println!("The radar module alone (`NativeRadar::forward_marked`, {} slots): {}", inputs.radar.pairs.iter().map(|p| p.len()).sum::<usize>(), steps.iter().map(|(k, v)| format!("{k} {:.3} ms", median(v))).collect::<Vec<_>>().join(", "));
+        println!("The radar module alone (`NativeRadar::forward_marked`, {} slots; median of each step, its fastest run in brackets): {}", inputs.radar.pairs.iter().map(|p| p.len()).sum::<usize>(), steps.iter().map(|(k, v)| format!("{k} {:.3} ms (fastest {:.3})", median(v), v.iter().copied().fold(f64::INFINITY, f64::min))).collect::<Vec<_>>().join(", "));
     }
     println!();
     println!("| layer | op | median ms | mean ms | share | MFLOP | GFLOP/s | {} conv path |", args.engine);

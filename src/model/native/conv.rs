@@ -25,6 +25,15 @@ thread_local! {
     static COL: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
+/// `f` on each tile, on rayon's threads when `parallel`, else in order on the calling thread.
+fn each_tile<'d>(tiles: Vec<(usize, usize, &'d mut [f32])>, parallel: bool, f: impl Fn((usize, usize, &'d mut [f32])) + Sync + Send) {
+    if parallel {
+        tiles.into_par_iter().for_each(f);
+    } else {
+        tiles.into_iter().for_each(f);
+    }
+}
+
 /// `f(i, chunk)` over the `len`-float chunks of `data`, on rayon's threads (measured: running
 /// the small passes on the calling thread instead was slower, the pool being awake anyway).
 fn for_chunks(data: &mut [f32], len: usize, f: impl Fn(usize, &mut [f32]) + Sync + Send) {
@@ -452,8 +461,12 @@ impl ConvLayer {
             return;
         }
         assert!(self.k <= MAX_TAPS, "conv: the sparse path takes kernels up to {MAX_TAPS} wide, not {}", self.k);
+        // Four tiles a thread: in the forward this stem runs beside the radar module, and with
+        // one tile a thread the stem's second tile waited for the thread that ran its first
+        // while the module's thread, done, had nothing left to take (`radar_share`: the two
+        // side by side took 0.87 ms more than the stems alone, 2026-12-17).
         let threads = rayon::current_num_threads().max(1);
-        let rows = oh.div_ceil(threads).max(1);
+        let rows = oh.div_ceil(4 * threads).max(1);
         // Which (tap, output index) pairs each input row and column reaches, once (no divisions
         // per value): input index i is reached by tap t of output o when o·stride + t − pad = i.
         let taps = |len: usize, out: usize| -> Vec<Taps> {
@@ -508,6 +521,20 @@ impl ConvLayer {
     /// output is up-sampled into its block's concatenation writes it there directly, each
     /// computed pixel stored into the destination pixels that pick it.
     pub fn forward_into_resized(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize)) {
+        self.forward_tiles(x, dst, ldc, off, relu, to, true);
+    }
+
+    /// [`Self::forward_into`] on the calling thread alone, tile after tile: for a convolution of
+    /// a small input that is itself one of many parallel tasks (the trajectory header's, one
+    /// crop a task), where splitting its dozen rows across the threads cost more than it gave.
+    pub fn forward_into_here(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
+        let (oh, ow) = self.out_hw(x.h, x.w);
+        self.forward_tiles(x, dst, ldc, off, relu, (oh, ow), false);
+    }
+
+    /// The convolution, its tiles on rayon's threads when `parallel`.
+    #[allow(clippy::too_many_arguments)]
+    fn forward_tiles(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize), parallel: bool) {
         assert_eq!(x.c, self.cin, "conv: input has {} channels, the layer takes {}", x.c, self.cin);
         let (oh, ow) = self.out_hw(x.h, x.w);
         let (dh, dw) = to;
@@ -519,8 +546,12 @@ impl ConvLayer {
         let maps = ((dh, dw) != (oh, ow)).then(|| (inverse_nearest(oh, dh), inverse_nearest(ow, dw)));
         let plan = Plan { oh, ldc, off, dw, maps: maps.as_ref().map(|(r, c)| (r.as_slice(), c.as_slice())) };
         let dst = &mut dst[..dh * dw * ldc];
-        let threads = rayon::current_num_threads().max(1);
-        let by_threads = oh.div_ceil(threads).max(1);
+        // At least four tiles a thread when there are rows enough: the small layers (the map
+        // stems, the last scale) were one tile a thread, and a thread slowed by anything else
+        // running (the radar module beside the first stems, the host's other tenants) then held
+        // the layer up while the other waited.
+        let threads = if parallel { rayon::current_num_threads().max(1) } else { 1 };
+        let by_threads = if parallel { oh.div_ceil(4 * threads).max(1) } else { oh };
         let epilogue = Epilogue::Bias { relu };
         let kk = self.k * self.k * self.cin;
         if self.k == 3 && self.stride == 1 && self.pad == 1 && ow >= 4 {
@@ -538,7 +569,7 @@ impl ConvLayer {
             let wp = w + 2;
             let rows = (TILE_FLOATS / (wp * cin)).max(1).min(by_threads);
             let kr = 3 * cin;
-            plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+            each_tile(plan.tiles(dst, rows), parallel, |(y0, r, c)| {
                 COL.with_borrow_mut(|buf| {
                     let slab_len = (r + 2) * wp * cin;
                     if buf.len() < slab_len {
@@ -575,7 +606,7 @@ impl ConvLayer {
             debug_assert!(ow < pq);
             let rows = (TILE_FLOATS / (pq * 4 * cin)).max(1).min(by_threads);
             let kr = 3 * cin;
-            plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+            each_tile(plan.tiles(dst, rows), parallel, |(y0, r, c)| {
                 COL.with_borrow_mut(|buf| {
                     let row_len = wq * cin;
                     let slab_len = (2 * r + 1) * row_len;
@@ -604,13 +635,13 @@ impl ConvLayer {
         // thread when there are enough rows.
         let rows = (TILE_FLOATS / (ow * kk.max(1))).max(1).min(by_threads);
         if self.k == 1 && self.stride == 1 && self.pad == 0 {
-            plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+            each_tile(plan.tiles(dst, rows), parallel, |(y0, r, c)| {
                 let a = &x.data[y0 * ow * x.stride + x.off..];
                 product(r * ow, Lhs { a, lda: x.stride, segments: &[0], k: kk }, &self.w, 0, plan.out(c, y0, r, ow, ow), epilogue);
             });
             return;
         }
-        plan.tiles(dst, rows).into_par_iter().for_each(|(y0, r, c)| {
+        each_tile(plan.tiles(dst, rows), parallel, |(y0, r, c)| {
             let pixels = r * ow;
             COL.with_borrow_mut(|col| {
                 // Every element of the tile is written by im2col: the thread's buffer only grows.

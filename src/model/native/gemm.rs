@@ -249,6 +249,130 @@ impl WithSimd for Product<'_> {
     }
 }
 
+/// `acc[rows[i]·ldacc + j] += bias[j] + Σ_p a[i·lda + p] · b[p, j]` for `i < rows.len()`,
+/// `j < b.n`, `p < b.k`: each row's product, with the panel's bias, added into the accumulator
+/// row its index names, one row after the other (an index may repeat). The radar module's
+/// per-slot contributions summed into their cells' rows, with no buffer of the products between
+/// the multiply and the scatter.
+pub(crate) fn product_scatter_add(a: &[f32], lda: usize, b: &Panel, rows: &[u32], acc: &mut [f32], ldacc: usize) {
+    let (m, k, n) = (rows.len(), b.k, b.n);
+    if m == 0 || n == 0 {
+        return;
+    }
+    assert!(k == 0 || (lda >= k && a.len() >= (m - 1) * lda + k), "scatter-add: input of {} floats, row stride {lda}, for {m} rows of {k}", a.len());
+    let top = rows.iter().copied().max().unwrap_or(0) as usize;
+    assert!(ldacc >= n && acc.len() >= top * ldacc + n, "scatter-add: accumulator of {} floats, row stride {ldacc}, for row {top} of {n}", acc.len());
+    pulp::Arch::new().dispatch(ScatterAdd { src: Src { a, lda, k, b: &b.data, ldb: b.ld, bias: &b.bias }, n, rows, acc, ldacc });
+}
+
+/// A [`product_scatter_add`]'s operands.
+#[derive(Clone, Copy)]
+struct Src<'a> {
+    a: &'a [f32],
+    lda: usize,
+    k: usize,
+    /// `B`'s padded rows from the column panel's first column on.
+    b: &'a [f32],
+    ldb: usize,
+    /// The bias from the same column on.
+    bias: &'a [f32],
+}
+
+struct ScatterAdd<'a> {
+    src: Src<'a>,
+    n: usize,
+    rows: &'a [u32],
+    acc: &'a mut [f32],
+    ldacc: usize,
+}
+
+impl WithSimd for ScatterAdd<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let ScatterAdd { src, n, rows, acc, ldacc } = self;
+        let l = S::F32_LANES;
+        let nvec = n.div_ceil(l);
+        // Column panels of up to 4 vectors, in blocks of rows that keep 8 to 12 accumulators.
+        // On AVX2 the radar module's 32 columns are one panel of 4, in 2 × 4 blocks: 3 × 4 ran
+        // at 31–33 GFLOP/s against 72–75 (its twelve accumulators, four rows of `B` and the
+        // broadcast do not fit the 16 registers and spill), the general product's 2 × 4 at
+        // 53–57 (`kernel_shapes_timing`, 2048 × 32 → 32, one core, AMD EPYC, 2026-12-17).
+        let mut v0 = 0;
+        while v0 < nvec {
+            let nv = (nvec - v0).min(4);
+            let j0 = v0 * l;
+            let cols = (n - j0).min(nv * l);
+            // (`B` is empty when K = 0: only the bias is added.)
+            let s = Src { b: src.b.get(j0..).unwrap_or(&[]), bias: &src.bias[j0..], ..src };
+            match nv {
+                4 => scatter_panel::<S, 2, 4>(simd, s, rows, acc, ldacc, j0, cols),
+                3 => scatter_panel::<S, 4, 3>(simd, s, rows, acc, ldacc, j0, cols),
+                2 => scatter_panel::<S, 6, 2>(simd, s, rows, acc, ldacc, j0, cols),
+                _ => scatter_panel::<S, 8, 1>(simd, s, rows, acc, ldacc, j0, cols),
+            }
+            v0 += nv;
+        }
+    }
+}
+
+/// Every row of a [`product_scatter_add`] for one column panel, `MR` rows at a time.
+#[inline(always)]
+fn scatter_panel<S: Simd, const MR: usize, const NV: usize>(simd: S, s: Src<'_>, rows: &[u32], acc: &mut [f32], ldacc: usize, j0: usize, cols: usize) {
+    let mut i0 = 0;
+    while i0 + MR <= rows.len() {
+        scatter_block::<S, MR, NV>(simd, s, &rows[i0..i0 + MR], i0, acc, ldacc, j0, cols);
+        i0 += MR;
+    }
+    while i0 < rows.len() {
+        scatter_block::<S, 1, NV>(simd, s, &rows[i0..i0 + 1], i0, acc, ldacc, j0, cols);
+        i0 += 1;
+    }
+}
+
+/// Rows `i0 .. i0 + MR` (`rows`: their accumulator rows) of one column panel.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn scatter_block<S: Simd, const MR: usize, const NV: usize>(simd: S, s: Src<'_>, rows: &[u32], i0: usize, acc: &mut [f32], ldacc: usize, j0: usize, cols: usize) {
+    let l = S::F32_LANES;
+    let k = s.k;
+    let (bias, _) = S::as_simd_f32s(&s.bias[..NV * l]);
+    let start: [S::f32s; NV] = core::array::from_fn(|v| bias[v]);
+    let mut sum = [start; MR];
+    if k > 0 {
+        let arows: [&[f32]; MR] = core::array::from_fn(|r| &s.a[(i0 + r) * s.lda..][..k]);
+        let (bvec, _) = S::as_simd_f32s(&s.b[..(k - 1) * s.ldb + NV * l]);
+        let ldv = s.ldb / l;
+        for (q, bq) in bvec.chunks(ldv).enumerate() {
+            let bq: &[S::f32s; NV] = bq[..NV].try_into().unwrap();
+            for r in 0..MR {
+                let x = simd.splat_f32s(arows[r][q]);
+                for v in 0..NV {
+                    sum[r][v] = simd.mul_add_f32s(x, bq[v], sum[r][v]);
+                }
+            }
+        }
+    }
+    for (sum, &row) in sum.iter().zip(rows) {
+        let dst = &mut acc[row as usize * ldacc + j0..][..cols];
+        for (v, &val) in sum.iter().enumerate() {
+            let lo = v * l;
+            if lo >= cols {
+                break;
+            }
+            let d = &mut dst[lo..(lo + l).min(cols)];
+            if d.len() == l {
+                let (h, _) = S::as_mut_simd_f32s(d);
+                h[0] = simd.add_f32s(h[0], val);
+            } else {
+                let val = simd.add_f32s(simd.partial_load_f32s(d), val);
+                simd.partial_store_f32s(d, val);
+            }
+        }
+    }
+}
+
 /// Rows `i_lo .. i_hi` of `C`'s column panel `j0 .. j0 + cols` (at most `NV` vectors wide).
 #[inline(always)]
 fn rows<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], j0: usize, cols: usize, i_lo: usize, i_hi: usize) {
@@ -511,6 +635,65 @@ mod tests {
             }
         }
     }
+    /// The scatter-add at every SIMD level this machine has against the triple loop: rows added,
+    /// with the bias, into the accumulator rows their indices name — repeated indices (each
+    /// addition in turn), rows never named left as they were, the padding past `n` of each
+    /// accumulator row untouched — for widths across the lane boundaries (1, 2, 3 and 4 vectors
+    /// of both widths, two panels past 4), a remainder of rows after the whole blocks, and K = 0
+    /// (the bias alone).
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn scatter_add_equals_the_triple_loop_at_every_simd_level() {
+        use pulp::Simd;
+        for &(m, k, n) in &[(7, 32, 32), (10, 32, 32), (5, 9, 7), (13, 20, 29), (8, 5, 48), (11, 17, 72), (4, 3, 40), (3, 0, 12), (1, 32, 32), (26, 7, 16)] {
+            let lda = k + 2;
+            let a: Vec<f32> = (0..m * lda).map(|i| ((i * 7919) % 113) as f32 / 56.0 - 1.0).collect();
+            let bw: Vec<f32> = (0..k * n).map(|i| ((i * 104729) % 97) as f32 / 48.0 - 1.0).collect();
+            let bias: Vec<f32> = (0..n).map(|j| j as f32 * 0.1 - 1.0).collect();
+            let panel = Panel::new(&bw, k, n).with_bias(&bias);
+            let prod = naive(m, k, n, &a, lda, &bw);
+            // Rows 0..m into 5 accumulator rows, some named twice or more, row 3 never.
+            let rows: Vec<u32> = (0..m).map(|i| [0u32, 2, 4, 1, 2, 0, 4][i % 7]).collect();
+            let ldacc = n + 3;
+            let before: Vec<f32> = (0..5 * ldacc).map(|i| (i % 11) as f32 - 5.0).collect();
+            let mut want: Vec<f64> = before.iter().map(|&v| v as f64).collect();
+            for (i, &r) in rows.iter().enumerate() {
+                for j in 0..n {
+                    want[r as usize * ldacc + j] += prod[i * n + j] + bias[j] as f64;
+                }
+            }
+            let mut levels = vec!["scalar"];
+            if pulp::x86::V3::try_new().is_some() {
+                levels.push("avx2");
+            }
+            if pulp::x86::V4::try_new().is_some() {
+                levels.push("avx512");
+            }
+            for level in levels {
+                let mut acc = before.clone();
+                let p = ScatterAdd { src: Src { a: &a, lda, k, b: &panel.data, ldb: panel.ld, bias: &panel.bias }, n, rows: &rows, acc: &mut acc, ldacc };
+                match level {
+                    "scalar" => Simd::vectorize(pulp::Scalar, p),
+                    "avx2" => Simd::vectorize(pulp::x86::V3::try_new().expect("checked"), p),
+                    _ => Simd::vectorize(pulp::x86::V4::try_new().expect("checked"), p),
+                }
+                for (i, (&g, &w)) in acc.iter().zip(&want).enumerate() {
+                    if i % ldacc >= n || i / ldacc == 3 {
+                        assert_eq!(g, before[i], "{level} ({m},{k},{n}): [{i}] outside the rows' columns changed");
+                    } else {
+                        assert!((g as f64 - w).abs() <= 1e-5 * (1.0 + w.abs()) * ((k + 1) as f64).sqrt(), "{level} ({m},{k},{n}): [{i}] {g} vs {w}");
+                    }
+                }
+            }
+            // The dispatched entry point: the same sums.
+            let mut acc = before.clone();
+            product_scatter_add(&a, lda, &panel, &rows, &mut acc, ldacc);
+            for (i, (&g, &w)) in acc.iter().zip(&want).enumerate() {
+                assert!((g as f64 - w).abs() <= 1e-5 * (1.0 + w.abs()) * ((k + 1) as f64).sqrt(), "dispatched ({m},{k},{n}): [{i}] {g} vs {w}");
+            }
+        }
+    }
+
     /// Times the AVX2 kernel's register-block shapes on 3×3 convolutions' products and prints
     /// their GFLOP/s (`cargo test --release --workspace kernel_shapes -- --ignored --nocapture`;
     /// ignored: a timing, run by hand), checking that every shape computes the same product
@@ -622,6 +805,16 @@ mod tests {
             time!(3, 4);
             time!(2, 4);
             time!(4, 4);
+            // The same rows added into accumulator rows (one per row, as K = 1 associates).
+            let rows: Vec<u32> = (0..m as u32).map(|i| (i * 7) % m as u32).collect();
+            let mut acc = vec![0.0f32; m * n];
+            let mut best = f64::INFINITY;
+            for _ in 0..200 {
+                let t = std::time::Instant::now();
+                product_scatter_add(&a, k, &panel, &rows, &mut acc, n);
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            println!("linear {m} x {k} -> {n}: scatter-add as dispatched: {:.1} GFLOP/s", flops / best * 1e-9);
         }
     }
 }

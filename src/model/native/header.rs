@@ -68,6 +68,11 @@ impl Dense {
         Dense { w, b, d_in, d_out, panel, bands, parts: Default::default() }
     }
 
+    /// The weights and bias laid out for the gemm.
+    pub(crate) fn panel(&self) -> &Panel {
+        &self.panel
+    }
+
     /// `x` `[n, d_in]` → `[n, d_out]`, ReLU applied when `relu`.
     pub(crate) fn forward(&self, x: &[f32], n: usize, relu: bool) -> Vec<f32> {
         let mut y = Vec::new();
@@ -215,9 +220,11 @@ impl NativeHeader {
                 super::conv::fit(a1, h1 * w1 * self.c1.cout);
                 self.crop_into(features, extent, r, crop);
                 let x = View { data: crop, h: s, w: s, stride: c, off: 0, c };
-                self.c1.forward_into(x, a1, self.c1.cout, 0, true);
+                // Each crop's convolutions on its own thread (the crops are the parallel
+                // tasks; an 11-row convolution split again across the threads cost more).
+                self.c1.forward_into_here(x, a1, self.c1.cout, 0, true);
                 let a = View { data: a1, h: h1, w: w1, stride: self.c1.cout, off: 0, c: self.c1.cout };
-                self.c2.forward_into(a, dst, self.c2.cout, 0, true);
+                self.c2.forward_into_here(a, dst, self.c2.cout, 0, true);
             });
         });
         let hidden = self.fc.forward(&flat, n, true);

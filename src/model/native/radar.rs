@@ -31,6 +31,7 @@
 use rayon::prelude::*;
 
 use super::conv::{fit, with_thread_kept, Act, Kept, Pool};
+use super::gemm::product_scatter_add;
 use super::header::Dense;
 use crate::features::radar::{RadarGraph, SweepPairs, RADAR_FEATURE_DIM, RADAR_POINT_DIM};
 use crate::model::input::RADAR_FEATURE_SCALE;
@@ -47,8 +48,10 @@ struct Scratch {
     cells: Vec<u32>,
     /// Their temporal pre-activations `[cells, T]`.
     pre: Vec<f32>,
-    /// One chunk's hidden rows and contributions, then the band's outputs.
+    /// One chunk's hidden rows, then the band's outputs.
     rows: Vec<f32>,
+    /// One chunk's rows in `pre`, slot by slot.
+    at: Vec<u32>,
 }
 
 thread_local! {
@@ -115,6 +118,45 @@ impl FirstLayer {
     /// Hidden width H.
     fn width(&self) -> usize {
         self.point.d_out
+    }
+}
+
+/// One chunk's hidden rows of `g^m`'s first layer: per slot, its point's part plus the offset's
+/// two rows, ReLU (`out` `[slots, H]`), in SIMD (the band's closure itself is compiled for the
+/// baseline instruction set).
+struct HiddenRows<'a> {
+    layer: &'a FirstLayer,
+    /// Every point's part `[N, H]`.
+    per_point: &'a [f32],
+    /// The slots' points.
+    points: &'a [i32],
+    /// The slots' features `[slots, RADAR_FEATURE_DIM]` (the offset last).
+    features: &'a [f32],
+    out: &'a mut [f32],
+}
+
+impl pulp::WithSimd for HiddenRows<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let HiddenRows { layer, per_point, points, features, out } = self;
+        let hd = layer.width();
+        let (wx, wx_tail) = S::as_simd_f32s(&layer.w_dx);
+        let (wy, wy_tail) = S::as_simd_f32s(&layer.w_dy);
+        let zero = simd.splat_f32s(0.0);
+        for ((z, &i), f) in out.chunks_exact_mut(hd).zip(points).zip(features.chunks_exact(RADAR_FEATURE_DIM)) {
+            let (dx, dy) = (f[RADAR_POINT_DIM], f[RADAR_POINT_DIM + 1]);
+            let (sx, sy) = (simd.splat_f32s(dx), simd.splat_f32s(dy));
+            let (own, own_tail) = S::as_simd_f32s(&per_point[i as usize * hd..][..hd]);
+            let (zv, z_tail) = S::as_mut_simd_f32s(z);
+            for (((z, &a), &bx), &by) in zv.iter_mut().zip(own).zip(wx).zip(wy) {
+                *z = simd.max_f32s(simd.mul_add_f32s(sy, by, simd.mul_add_f32s(sx, bx, a)), zero);
+            }
+            for (((z, &a), &bx), &by) in z_tail.iter_mut().zip(own_tail).zip(wx_tail).zip(wy_tail) {
+                *z = (a + dx * bx + dy * by).max(0.0);
+            }
+        }
     }
 }
 
@@ -205,7 +247,7 @@ impl NativeRadar {
             }
             let (p0, p1) = (bi * band_len, bi * band_len + dst.len() / r);
             with_thread_kept(&SCRATCH, |s| {
-                let Scratch { slots, local, cells, pre, rows } = s;
+                let Scratch { slots, local, cells, pre, rows, at } = s;
                 // Each sweep's slots in this band: a run of its (cell-ordered) slots.
                 slots.clear();
                 slots.extend(pairs.iter().map(|p| (p.cell.partition_point(|&c| (c as usize) < p0), p.cell.partition_point(|&c| (c as usize) < p1))));
@@ -221,43 +263,39 @@ impl NativeRadar {
                     for c0 in (lo..hi).step_by(SLOTS_PER_CHUNK) {
                         let c1 = (c0 + SLOTS_PER_CHUNK).min(hi);
                         let n = c1 - c0;
-                        // [n, H] hidden rows (the point's part plus the offset's, ReLU), then
-                        // [n, T] contributions, in the thread's buffer.
-                        grow(rows, n * (hd + t));
-                        let (hidden, contrib) = rows[..n * (hd + t)].split_at_mut(n * hd);
-                        let edges = p.point[c0..c1].iter().zip(p.features[c0 * RADAR_FEATURE_DIM..c1 * RADAR_FEATURE_DIM].chunks_exact(RADAR_FEATURE_DIM));
-                        for (z, (&i, f)) in hidden.chunks_exact_mut(hd).zip(edges) {
-                            let (dx, dy) = (f[RADAR_POINT_DIM], f[RADAR_POINT_DIM + 1]);
-                            let own = &per_point_ref[i as usize * hd..][..hd];
-                            for (((z, &a), &bx), &by) in z.iter_mut().zip(own).zip(&l.w_dx).zip(&l.w_dy) {
-                                *z = (a + dx * bx + dy * by).max(0.0);
-                            }
-                        }
-                        self.folded[m].forward_to(hidden, n, false, &mut contrib[..n * t]);
-                        for (row, &cell) in contrib.chunks_exact(t).zip(&p.cell[c0..c1]) {
-                            let at = &mut local[cell as usize - p0];
-                            if *at == u32::MAX {
-                                *at = cells.len() as u32;
+                        // Each slot's cell's row of `pre` (a cell's first slot starts it from
+                        // T1's bias).
+                        at.clear();
+                        at.extend(p.cell[c0..c1].iter().map(|&cell| {
+                            let row = &mut local[cell as usize - p0];
+                            if *row == u32::MAX {
+                                *row = cells.len() as u32;
                                 cells.push(cell);
                                 pre.extend_from_slice(&self.t1_bias);
                             }
-                            let dst = &mut pre[*at as usize * t..][..t];
-                            for (d, v) in dst.iter_mut().zip(row) {
-                                *d += *v;
-                            }
-                        }
+                            *row
+                        }));
+                        // [n, H] hidden rows (the point's part plus the offset's, ReLU) in the
+                        // thread's buffer, then their folded products added into their cells'
+                        // rows.
+                        grow(rows, n * hd);
+                        let hidden = &mut rows[..n * hd];
+                        pulp::Arch::new().dispatch(HiddenRows { layer: l, per_point: per_point_ref, points: &p.point[c0..c1], features: &p.features[c0 * RADAR_FEATURE_DIM..c1 * RADAR_FEATURE_DIM], out: hidden });
+                        product_scatter_add(hidden, hd, self.folded[m].panel(), at, pre, t);
                     }
                 }
                 // The band's cells with slots: ReLU, T2, each into its pixel.
                 for v in pre.iter_mut() {
                     *v = v.max(0.0);
                 }
-                let nc = cells.len();
-                grow(rows, nc * r);
-                self.t2.forward_to(pre, nc, false, &mut rows[..nc * r]);
-                for (y, &cell) in rows.chunks_exact(r).zip(cells.iter()) {
-                    super::conv::copy_run(&mut dst[(cell as usize - p0) * r..][..r], y);
+                // Straight into the cells' pixels: zeroed (they hold the background), then T2's
+                // product with its bias added.
+                at.clear();
+                at.extend(cells.iter().map(|&cell| cell - p0 as u32));
+                for &px in at.iter() {
+                    dst[px as usize * r..][..r].fill(0.0);
                 }
+                product_scatter_add(pre, t, self.t2.panel(), at, dst, r);
             });
         });
         self.per_point.put(per_point);
