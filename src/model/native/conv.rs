@@ -320,6 +320,11 @@ impl<'m> Plan<'m> {
         let mut at = 0; // destination row where `rest` starts
         for y0 in (0..self.oh).step_by(rows) {
             let r = rows.min(self.oh - y0);
+            // Destination rows no output row is stored into (a row map with gaps) are skipped.
+            let start = self.dst_rows(y0).0;
+            let (_, after_gap) = std::mem::take(&mut rest).split_at_mut((start - at) * row_floats);
+            rest = after_gap;
+            at = start;
             let end = self.dst_rows(y0 + r - 1).1;
             let (tile, tail) = std::mem::take(&mut rest).split_at_mut((end - at) * row_floats);
             out.push((y0, r, tile));
@@ -521,7 +526,7 @@ impl ConvLayer {
     /// output is up-sampled into its block's concatenation writes it there directly, each
     /// computed pixel stored into the destination pixels that pick it.
     pub fn forward_into_resized(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize)) {
-        self.forward_tiles(x, dst, ldc, off, relu, to, true);
+        self.forward_tiles(x, dst, ldc, off, relu, to, true, None);
     }
 
     /// [`Self::forward_into`] on the calling thread alone, tile after tile: for a convolution of
@@ -529,12 +534,26 @@ impl ConvLayer {
     /// crop a task), where splitting its dozen rows across the threads cost more than it gave.
     pub fn forward_into_here(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
         let (oh, ow) = self.out_hw(x.h, x.w);
-        self.forward_tiles(x, dst, ldc, off, relu, (oh, ow), false);
+        self.forward_tiles(x, dst, ldc, off, relu, (oh, ow), false, None);
     }
 
-    /// The convolution, its tiles on rayon's threads when `parallel`.
-    #[allow(clippy::too_many_arguments)]
-    fn forward_tiles(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize), parallel: bool) {
+    /// [`Self::forward_into`] with output row `y` stored into destination row `rows[y]` (rows
+    /// increasing; the destination rows no output row names are not touched), in parallel: the
+    /// trajectory header's crops stacked with a zero row between each two, so that each crop's
+    /// output keeps its own zero padding for the next convolution.
+    pub fn forward_into_rows(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, rows: &[u32]) {
+        let (oh, ow) = self.out_hw(x.h, x.w);
+        assert!(rows.len() == oh && rows.windows(2).all(|w| w[0] < w[1]), "conv: a map of {} increasing rows for {oh} output rows", rows.len());
+        let dh = rows.last().map_or(0, |&r| r as usize + 1);
+        let maps = (rows.iter().map(|&r| (r, r + 1)).collect(), (0..ow as u32).map(|c| (c, c + 1)).collect());
+        self.forward_tiles(x, dst, ldc, off, relu, (dh, ow), true, Some(maps));
+    }
+
+    /// The convolution, its tiles on rayon's threads when `parallel`; through `maps` (the
+    /// destination rows and columns of each output row and column) when given, else those of a
+    /// nearest resize to `to`.
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    fn forward_tiles(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize), parallel: bool, maps: Option<(Vec<(u32, u32)>, Vec<(u32, u32)>)>) {
         assert_eq!(x.c, self.cin, "conv: input has {} channels, the layer takes {}", x.c, self.cin);
         let (oh, ow) = self.out_hw(x.h, x.w);
         let (dh, dw) = to;
@@ -543,7 +562,7 @@ impl ConvLayer {
         if oh * ow == 0 || dh * dw == 0 {
             return;
         }
-        let maps = ((dh, dw) != (oh, ow)).then(|| (inverse_nearest(oh, dh), inverse_nearest(ow, dw)));
+        let maps = maps.or_else(|| ((dh, dw) != (oh, ow)).then(|| (inverse_nearest(oh, dh), inverse_nearest(ow, dw))));
         let plan = Plan { oh, ldc, off, dw, maps: maps.as_ref().map(|(r, c)| (r.as_slice(), c.as_slice())) };
         let dst = &mut dst[..dh * dw * ldc];
         // At least four tiles a thread when there are rows enough: the small layers (the map
@@ -872,6 +891,40 @@ mod tests {
                     for ch in (0..3).chain(cout + 3..ldc) {
                         assert_eq!(dst[px * ldc + ch], -7.0, "channel {ch} outside the slice was written");
                     }
+                }
+            }
+        }
+    }
+
+    /// Output rows stored through a row map with gaps (`forward_into_rows`): each output row
+    /// where the map puts it, equal bit for bit to the plain convolution's row (and the same on
+    /// the calling thread alone, `forward_into_here`), the gap rows and the rows past the last
+    /// untouched; for the 3×3 stride-2 and stride-1 paths and the im2col one (5×5).
+    #[test]
+    fn convolution_through_a_row_map_places_each_row() {
+        let d = Device::flex();
+        for (cin, cout, k, s, h, w) in [(5, 7, 3, 2, 13, 9), (4, 9, 3, 1, 5, 8), (3, 4, 5, 1, 6, 7)] {
+            let p = k / 2;
+            let conv = Conv2dConfig::new([cin, cout], [k, k]).with_stride([s, s]).with_padding(PaddingConfig2d::Explicit(p, p, p, p)).init(&d);
+            let layer = ConvLayer::from_burn(&conv).unwrap();
+            let xa = Act::from_chw(&rand(cin * h * w, 77), cin, h, w);
+            let (oh, ow) = layer.out_hw(h, w);
+            let mut plain = vec![0.0f32; oh * ow * cout];
+            layer.forward_into(xa.view(), &mut plain, cout, 0, true);
+            let mut here = vec![0.0f32; oh * ow * cout];
+            layer.forward_into_here(xa.view(), &mut here, cout, 0, true);
+            assert_eq!(plain, here, "({cin},{cout},{k},{s}): on the calling thread");
+            // Output row y to destination row 2y + (y ≥ 2) (gaps after rows 0, 1, 2, ...), two
+            // spare rows past the last.
+            let rows: Vec<u32> = (0..oh as u32).map(|y| 2 * y + (y >= 2) as u32).collect();
+            let dh = *rows.last().unwrap() as usize + 3;
+            let mut dst = vec![f32::NAN; dh * ow * cout];
+            layer.forward_into_rows(xa.view(), &mut dst, cout, 0, true, &rows);
+            for r in 0..dh {
+                let got = &dst[r * ow * cout..(r + 1) * ow * cout];
+                match rows.iter().position(|&m| m as usize == r) {
+                    Some(y) => assert_eq!(got, &plain[y * ow * cout..(y + 1) * ow * cout], "({cin},{cout},{k},{s}): output row {y} at row {r}"),
+                    None => assert!(got.iter().all(|v| v.is_nan()), "({cin},{cout},{k},{s}): gap row {r} written"),
                 }
             }
         }

@@ -129,6 +129,65 @@ pub struct NativeHeader {
     pub(crate) roi_samples: usize,
 }
 
+/// One ROI's bilinear crop ([`NativeHeader::crop_into`]): the sample points and corner weights
+/// in f64 as burn-flex computes them, each sample's four corners blended in SIMD in f32.
+struct Crop<'a> {
+    features: &'a Act,
+    extent: GridExtent,
+    r: Roi,
+    s: usize,
+    size: f64,
+    out: &'a mut [f32],
+}
+
+impl pulp::WithSimd for Crop<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let Crop { features, extent, r, s, size, out } = self;
+        let (c, hi, wi) = (features.c, features.h, features.w);
+        let step = size / s as f64;
+        let (cs, sn) = (r.yaw.cos(), r.yaw.sin());
+        for (i, dst) in out.chunks_exact_mut(s * c).enumerate() {
+            let v = -size / 2.0 + (i as f64 + 0.5) * step;
+            for (j, d) in dst.chunks_exact_mut(c).enumerate() {
+                let u = -size / 2.0 + (j as f64 + 0.5) * step;
+                let x = r.x + cs * u - sn * v;
+                let y = r.y + sn * u + cs * v;
+                // The normalised grid as burn gets it (f32), then burn-flex's sample position
+                // and weights in f64.
+                let gx = (2.0 * (x - extent.x_min) / (extent.x_max - extent.x_min) - 1.0) as f32 as f64;
+                let gy = (2.0 * (y - extent.y_min) / (extent.y_max - extent.y_min) - 1.0) as f32 as f64;
+                let px = (gx + 1.0) * (wi as f64) / 2.0 - 0.5;
+                let py = (gy + 1.0) * (hi as f64) / 2.0 - 0.5;
+                d.fill(0.0);
+                if !px.is_finite() || !py.is_finite() {
+                    continue;
+                }
+                let (x0, y0) = (px.floor() as i64, py.floor() as i64);
+                let (xf, yf) = (px - px.floor(), py - py.floor());
+                let corners = [(x0, y0, (1.0 - xf) * (1.0 - yf)), (x0, y0 + 1, (1.0 - xf) * yf), (x0 + 1, y0, xf * (1.0 - yf)), (x0 + 1, y0 + 1, xf * yf)];
+                for (xi, yi, wgt) in corners {
+                    if xi >= 0 && xi < wi as i64 && yi >= 0 && yi < hi as i64 {
+                        let at = (yi as usize * wi + xi as usize) * c;
+                        let src = &features.data[at..at + c];
+                        let wv = simd.splat_f32s(wgt as f32);
+                        let (dv, dt) = S::as_mut_simd_f32s(d);
+                        let (sv, st) = S::as_simd_f32s(src);
+                        for (o, &f) in dv.iter_mut().zip(sv) {
+                            *o = simd.mul_add_f32s(wv, f, *o);
+                        }
+                        for (o, &f) in dt.iter_mut().zip(st) {
+                            *o += wgt as f32 * f;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The header's outputs, burn's layouts: waypoints `[N, modes, T, 4]` (x, y, ln σx, ln σy),
 /// mode logits `[N, modes]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -159,61 +218,58 @@ impl NativeHeader {
     /// The crop of `r` from `features` (`[h, w, c]`, covering `extent`) into `out` (`[S, S, c]`).
     fn crop_into(&self, features: &Act, extent: GridExtent, r: Roi, out: &mut [f32]) {
         let (s, c) = (self.roi_samples, features.c);
-        let (hi, wi) = (features.h, features.w);
-        let size = self.roi_size_m;
-        let step = size / s as f64;
         if c == 0 || s == 0 {
             return;
         }
-        let (cs, sn) = (r.yaw.cos(), r.yaw.sin());
-        let mut acc = vec![0f64; c];
-        for (i, dst) in out.chunks_exact_mut(s * c).enumerate() {
-            let v = -size / 2.0 + (i as f64 + 0.5) * step;
-            for (j, d) in dst.chunks_exact_mut(c).enumerate() {
-                let u = -size / 2.0 + (j as f64 + 0.5) * step;
-                let x = r.x + cs * u - sn * v;
-                let y = r.y + sn * u + cs * v;
-                // The normalised grid as burn gets it (f32), then burn-flex's sampling in f64.
-                let gx = (2.0 * (x - extent.x_min) / (extent.x_max - extent.x_min) - 1.0) as f32 as f64;
-                let gy = (2.0 * (y - extent.y_min) / (extent.y_max - extent.y_min) - 1.0) as f32 as f64;
-                let px = (gx + 1.0) * (wi as f64) / 2.0 - 0.5;
-                let py = (gy + 1.0) * (hi as f64) / 2.0 - 0.5;
-                if !px.is_finite() || !py.is_finite() {
-                    d.fill(0.0);
-                    continue;
-                }
-                let (x0, y0) = (px.floor() as i64, py.floor() as i64);
-                let (xf, yf) = (px - px.floor(), py - py.floor());
-                let corners = [(x0, y0, (1.0 - xf) * (1.0 - yf)), (x0, y0 + 1, (1.0 - xf) * yf), (x0 + 1, y0, xf * (1.0 - yf)), (x0 + 1, y0 + 1, xf * yf)];
-                acc.fill(0.0);
-                for (xi, yi, wgt) in corners {
-                    if xi >= 0 && xi < wi as i64 && yi >= 0 && yi < hi as i64 {
-                        let at = (yi as usize * wi + xi as usize) * c;
-                        for (a, f) in acc.iter_mut().zip(&features.data[at..at + c]) {
-                            *a += *f as f64 * wgt;
-                        }
-                    }
-                }
-                for (o, a) in d.iter_mut().zip(&acc) {
-                    *o = *a as f32;
-                }
-            }
-        }
+        pulp::Arch::new().dispatch(Crop { features, extent, r, s, size: self.roi_size_m, out });
     }
 
     /// The header on `rois` of `features` (the dense path's `[h, w, F]` output over `extent`).
     pub fn forward(&self, features: &Act, extent: GridExtent, rois: &[Roi]) -> HeaderOutput {
-        let (n, m, t) = (rois.len(), self.modes, self.waypoints);
+        let n = rois.len();
         if n == 0 {
             return HeaderOutput { waypoints: Vec::new(), mode_logits: Vec::new() };
         }
         let (s, c) = (self.roi_samples, features.c);
-        // Crop by crop, in parallel: the crop, then the convolutions (each crop its own zero
-        // padding), in buffers each thread keeps from one crop and one run to the next.
         let (h1, w1) = self.c1.out_hw(s, s);
         let (h2, w2) = self.c2.out_hw(h1, w1);
         let per = h2 * w2 * self.c2.cout;
         let mut flat = vec![0.0; n * per];
+        // Two 3×3 stride-2 convolutions of an odd-sized crop with an odd-sized output (the
+        // presets' 21 × 21 → 11 × 11 → 6 × 6): the crops stacked into one image, a zero row
+        // between each two, give each crop's output exactly, one convolution over them all (each
+        // crop's 11 rows split again across the threads cost more than they gave, and one crop
+        // a task left products too small to run fast). Output row `k·h + j` of a stack of crops
+        // `P = S + 1` rows apart (`S` odd, `h = P / 2`) reads stack rows `k·P + 2j − 1 ..= k·P +
+        // 2j + 1`: crop k's rows `2j − 1 ..= 2j + 1`, its row −1 and row S the zero rows around
+        // it, as its own padding. The first convolution's output goes to rows `h₁ + 1` apart with
+        // a zero row after each crop's, the second's `[n·h₂, w₂, c]` is `flat` as it is.
+        let s2p1 = |l: &ConvLayer| (l.k, l.stride, l.pad) == (3, 2, 1);
+        if s2p1(&self.c1) && s2p1(&self.c2) && s % 2 == 1 && h1 % 2 == 1 && h2 * 2 == h1 + 1 && h1 * 2 == s + 1 {
+            let (p0, p1) = (s + 1, h1 + 1);
+            let mut stack = vec![0.0f32; (n * p0 - 1) * s * c];
+            stack.par_chunks_mut(p0 * s * c).zip(rois.par_iter()).for_each(|(dst, &r)| self.crop_into(features, extent, r, &mut dst[..s * s * c]));
+            let x = View { data: &stack, h: n * p0 - 1, w: s, stride: c, off: 0, c };
+            let rows: Vec<u32> = (0..n).flat_map(|k| (0..h1).map(move |j| (k * p1 + j) as u32)).collect();
+            let c1 = self.c1.cout;
+            let mut a1 = vec![0.0f32; (n * p1 - 1) * w1 * c1];
+            self.c1.forward_into_rows(x, &mut a1, c1, 0, true, &rows);
+            let a = View { data: &a1, h: n * p1 - 1, w: w1, stride: c1, off: 0, c: c1 };
+            self.c2.forward_into(a, &mut flat, self.c2.cout, 0, true);
+        } else {
+            self.crops_one_by_one(features, extent, rois, &mut flat);
+        }
+        self.finish(&flat, n)
+    }
+
+    /// The crops and both convolutions crop by crop, in parallel, into `flat` (`[n, h₂·w₂·c₂]`):
+    /// each crop its own zero padding, in buffers each thread keeps from one crop and one run to
+    /// the next.
+    fn crops_one_by_one(&self, features: &Act, extent: GridExtent, rois: &[Roi], flat: &mut [f32]) {
+        let (s, c) = (self.roi_samples, features.c);
+        let (h1, w1) = self.c1.out_hw(s, s);
+        let (h2, w2) = self.c2.out_hw(h1, w1);
+        let per = h2 * w2 * self.c2.cout;
         flat.par_chunks_mut(per).zip(rois.par_iter()).for_each(|(dst, &r)| {
             with_thread_kept(&CROP, |(crop, a1)| {
                 super::conv::fit(crop, s * s * c);
@@ -227,7 +283,13 @@ impl NativeHeader {
                 self.c2.forward_into_here(a, dst, self.c2.cout, 0, true);
             });
         });
-        let hidden = self.fc.forward(&flat, n, true);
+    }
+
+    /// The linear layers on the convolutions' outputs `flat` (`[n, h₂·w₂·c₂]`), then the
+    /// outputs in burn's layouts.
+    fn finish(&self, flat: &[f32], n: usize) -> HeaderOutput {
+        let (m, t) = (self.modes, self.waypoints);
+        let hidden = self.fc.forward(flat, n, true);
         let out = self.out.forward(&hidden, n, false); // [N, m·(4T + 1)]
         let row = m * (4 * t + 1);
         let mut waypoints = Vec::with_capacity(n * m * t * 4);

@@ -471,14 +471,16 @@ mod tests {
     }
 
     /// The trajectory header on the same features and ROIs (inside, across the edge, outside the
-    /// grid), single, MTP and MultiPath: waypoints and mode logits within 1e-5 of burn's.
+    /// grid), single, MTP and MultiPath: waypoints and mode logits within 1e-5 of burn's. With
+    /// an odd crop (9 samples: 9 → 5 → 3) the crops go through the convolutions stacked; with
+    /// an even one (8: 8 → 4 → 2) one by one.
     #[test]
     fn trajectory_header_equals_burns() {
         use crate::model::network::TrajectoryFormulation;
         use crate::model::roi::{GridExtent, Roi};
         let d = Device::flex();
-        for (modes, form) in [(1, None), (3, Some(TrajectoryFormulation::Mtp)), (2, Some(TrajectoryFormulation::Multipath))] {
-            let cfg = LiRaNetConfig::new(10, 3, 0).with_lidar_stem([8, 8, 8]).with_map_stem(4).with_blocks([8, 8, 8]).with_branch(4).with_features(8).with_roi_samples(9).with_roi_size_m(8.0).with_modes(modes).with_trajectory(form);
+        for (modes, form, samples) in [(1, None, 9), (1, None, 8), (3, Some(TrajectoryFormulation::Mtp), 9), (2, Some(TrajectoryFormulation::Multipath), 9)] {
+            let cfg = LiRaNetConfig::new(10, 3, 0).with_lidar_stem([8, 8, 8]).with_map_stem(4).with_blocks([8, 8, 8]).with_branch(4).with_features(8).with_roi_samples(samples).with_roi_size_m(8.0).with_modes(modes).with_trajectory(form);
             let mut net = cfg.init(&d);
             if form == Some(TrajectoryFormulation::Multipath) {
                 let a: Vec<f32> = (0..modes * 6 * 2).map(|i| i as f32 * 0.3 - 2.0).collect();
@@ -496,7 +498,7 @@ mod tests {
             let wl = want.mode_logits.into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
             let got = native.header().forward(&act, ext, &rois);
             let (dw, dl) = (max_diff(&got.waypoints, &ww), max_diff(&got.mode_logits, &wl));
-            assert!(dw <= 1e-5 && dl <= 1e-5, "{modes} modes: waypoints differ by {dw}, logits by {dl}");
+            assert!(dw <= 1e-5 && dl <= 1e-5, "{modes} modes, {samples} samples: waypoints differ by {dw}, logits by {dl}");
             assert!(native.header().forward(&act, ext, &[]).waypoints.is_empty());
         }
     }
