@@ -127,6 +127,8 @@ pub struct NativeHeader {
     pub(crate) waypoints: usize,
     pub(crate) roi_size_m: f64,
     pub(crate) roi_samples: usize,
+    /// [`Self::forward`]'s buffers, kept from one run to the next.
+    pub(crate) kept: Kept<(Vec<f32>, Vec<f32>, Vec<f32>)>,
 }
 
 /// One ROI's bilinear crop ([`NativeHeader::crop_into`]): the sample points and corner weights
@@ -234,7 +236,10 @@ impl NativeHeader {
         let (h1, w1) = self.c1.out_hw(s, s);
         let (h2, w2) = self.c2.out_hw(h1, w1);
         let per = h2 * w2 * self.c2.cout;
-        let mut flat = vec![0.0; n * per];
+        // The convolutions' outputs, the stack and its first activation, kept from one run to
+        // the next (their gap rows are zeroed here: a kept buffer holds the last run's values).
+        let (mut flat, mut stack, mut a1) = self.kept.take();
+        super::conv::fit(&mut flat, n * per);
         // Two 3×3 stride-2 convolutions of an odd-sized crop with an odd-sized output (the
         // presets' 21 × 21 → 11 × 11 → 6 × 6): the crops stacked into one image, a zero row
         // between each two, give each crop's output exactly, one convolution over them all (each
@@ -247,19 +252,28 @@ impl NativeHeader {
         let s2p1 = |l: &ConvLayer| (l.k, l.stride, l.pad) == (3, 2, 1);
         if s2p1(&self.c1) && s2p1(&self.c2) && s % 2 == 1 && h1 % 2 == 1 && h2 * 2 == h1 + 1 && h1 * 2 == s + 1 {
             let (p0, p1) = (s + 1, h1 + 1);
-            let mut stack = vec![0.0f32; (n * p0 - 1) * s * c];
-            stack.par_chunks_mut(p0 * s * c).zip(rois.par_iter()).for_each(|(dst, &r)| self.crop_into(features, extent, r, &mut dst[..s * s * c]));
+            super::conv::fit(&mut stack, (n * p0 - 1) * s * c);
+            stack.par_chunks_mut(p0 * s * c).zip(rois.par_iter()).for_each(|(dst, &r)| {
+                let (crop, gap) = dst.split_at_mut(s * s * c);
+                self.crop_into(features, extent, r, crop);
+                gap.fill(0.0);
+            });
             let x = View { data: &stack, h: n * p0 - 1, w: s, stride: c, off: 0, c };
             let rows: Vec<u32> = (0..n).flat_map(|k| (0..h1).map(move |j| (k * p1 + j) as u32)).collect();
             let c1 = self.c1.cout;
-            let mut a1 = vec![0.0f32; (n * p1 - 1) * w1 * c1];
+            super::conv::fit(&mut a1, (n * p1 - 1) * w1 * c1);
+            for gap in a1.chunks_mut(p1 * w1 * c1).filter_map(|crop| crop.get_mut(h1 * w1 * c1..)) {
+                gap.fill(0.0);
+            }
             self.c1.forward_into_rows(x, &mut a1, c1, 0, true, &rows);
             let a = View { data: &a1, h: n * p1 - 1, w: w1, stride: c1, off: 0, c: c1 };
             self.c2.forward_into(a, &mut flat, self.c2.cout, 0, true);
         } else {
             self.crops_one_by_one(features, extent, rois, &mut flat);
         }
-        self.finish(&flat, n)
+        let out = self.finish(&flat, n);
+        self.kept.put((flat, stack, a1));
+        out
     }
 
     /// The crops and both convolutions crop by crop, in parallel, into `flat` (`[n, h₂·w₂·c₂]`):

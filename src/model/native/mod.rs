@@ -223,7 +223,7 @@ impl NativeDense {
                 Some(a) => Some(floats(a)?),
                 None => None,
             };
-            NativeHeader { c1, c2, fc, out: dense(hp.out)?, anchors, modes: hp.modes, waypoints: hp.waypoints, roi_size_m: hp.roi_size_m, roi_samples: hp.roi_samples }
+            NativeHeader { c1, c2, fc, out: dense(hp.out)?, anchors, modes: hp.modes, waypoints: hp.waypoints, roi_size_m: hp.roi_size_m, roi_samples: hp.roi_samples, kept: Default::default() }
         };
         Some(NativeDense {
             lidar: three(p.lidar, true)?,
@@ -500,6 +500,12 @@ mod tests {
             let (dw, dl) = (max_diff(&got.waypoints, &ww), max_diff(&got.mode_logits, &wl));
             assert!(dw <= 1e-5 && dl <= 1e-5, "{modes} modes, {samples} samples: waypoints differ by {dw}, logits by {dl}");
             assert!(native.header().forward(&act, ext, &[]).waypoints.is_empty());
+            // Again on two of the ROIs in another order, with the buffers the first call left:
+            // each ROI's outputs as before, bit for bit.
+            let again = native.header().forward(&act, ext, &[rois[2], rois[0]]);
+            let per = got.waypoints.len() / 3;
+            assert_eq!(&again.waypoints[..per], &got.waypoints[2 * per..], "{modes} modes, {samples} samples: ROI 2 on the second call");
+            assert_eq!(&again.waypoints[per..], &got.waypoints[..per], "{modes} modes, {samples} samples: ROI 0 on the second call");
         }
     }
 }

@@ -48,7 +48,7 @@ struct Scratch {
     cells: Vec<u32>,
     /// Their temporal pre-activations `[cells, T]`.
     pre: Vec<f32>,
-    /// One chunk's hidden rows, then the band's outputs.
+    /// One chunk's hidden rows.
     rows: Vec<f32>,
     /// One chunk's rows in `pre`, slot by slot.
     at: Vec<u32>,
