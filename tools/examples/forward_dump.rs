@@ -35,7 +35,7 @@ use liranet::config::DeviceKind;
 use liranet::decode::{DecodeConfig, decode_boxes};
 use liranet::model::input::RadarBatch;
 use liranet::model::roi::{GridExtent, Roi};
-use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
+use liranet_tools::sim::scene::{Scene, SceneConfig};
 use safetensors::{Dtype, tensor::TensorView};
 use serde_json::json;
 
@@ -155,18 +155,7 @@ fn main() {
     pipeline.load_model(&args.model).expect("pipeline weights");
     scene.set_map(&pipeline).expect("map");
     let at = args.at.max(cfg.history_window_s());
-    let mut first = None;
-    let mut t_ref = None;
-    for e in &scene.events {
-        e.push(&pipeline).expect("push");
-        if let Event::Lidar { t, .. } = e {
-            let f = *first.get_or_insert(*t);
-            if (t - f) as f64 >= at * 1e6 {
-                t_ref = Some(*t);
-                break;
-            }
-        }
-    }
+    let t_ref = scene.push_until(&pipeline, at).expect("push");
     let t_ref = t_ref.unwrap_or_else(|| panic!("no lidar sweep {at} s after the first in a {} s scene: raise --seconds", args.seconds));
     let inputs = pipeline.inputs(t_ref).expect("inputs");
     let tb = Instant::now();

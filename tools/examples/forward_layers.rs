@@ -27,7 +27,7 @@ use liranet::Pipeline;
 use liranet::config::DeviceKind;
 use liranet::model::network::LiRaNetConfig;
 use liranet::model::roi::{GridExtent, Roi};
-use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
+use liranet_tools::sim::scene::{Scene, SceneConfig};
 use serde_json::json;
 
 #[derive(Parser, Debug)]
@@ -160,18 +160,7 @@ fn main() {
     pipeline.load_model(&args.model).expect("pipeline weights");
     scene.set_map(&pipeline).expect("map");
     let at = args.at.max(cfg.history_window_s());
-    let (mut first, mut t_ref) = (None, None);
-    for e in &scene.events {
-        e.push(&pipeline).expect("push");
-        if let Event::Lidar { t, .. } = e {
-            let f = *first.get_or_insert(*t);
-            if (t - f) as f64 >= at * 1e6 {
-                t_ref = Some(*t);
-                break;
-            }
-        }
-    }
-    let t_ref = t_ref.expect("no lidar sweep late enough: raise --seconds");
+    let t_ref = scene.push_until(&pipeline, at).expect("push").expect("no lidar sweep late enough: raise --seconds");
     let inputs = pipeline.inputs(t_ref).expect("inputs");
     let batch = liranet::model::input::batch(&[&inputs], &device);
 

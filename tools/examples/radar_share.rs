@@ -19,7 +19,7 @@ use liranet::Pipeline;
 use liranet::config::DeviceKind;
 use liranet::model::native::NativeDense;
 use liranet::model::roi::{GridExtent, Roi};
-use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
+use liranet_tools::sim::scene::{Scene, SceneConfig};
 
 #[derive(Parser, Debug)]
 #[command(about = "The radar-on and radar-off dense forwards by turns, per op")]
@@ -65,18 +65,7 @@ fn side(model: &PathBuf, scene: &Scene, at: f64) -> Side {
     pipeline.load_model(model).expect("pipeline weights");
     scene.set_map(&pipeline).expect("map");
     let at = at.max(cfg.history_window_s());
-    let (mut first, mut t_ref) = (None, None);
-    for e in &scene.events {
-        e.push(&pipeline).expect("push");
-        if let Event::Lidar { t, .. } = e {
-            let f = *first.get_or_insert(*t);
-            if (t - f) as f64 >= at * 1e6 {
-                t_ref = Some(*t);
-                break;
-            }
-        }
-    }
-    let t_ref = t_ref.expect("no lidar sweep late enough");
+    let t_ref = scene.push_until(&pipeline, at).expect("push").expect("no lidar sweep late enough");
     let inputs = pipeline.inputs(t_ref).expect("inputs");
     Side { net: NativeDense::new(&net).expect("every layer has a native kernel"), inputs, pipeline, cfg, t_ref }
 }

@@ -355,21 +355,7 @@ fn scatter_block<S: Simd, const MR: usize, const NV: usize>(simd: S, s: Src<'_>,
         }
     }
     for (sum, &row) in sum.iter().zip(rows) {
-        let dst = &mut acc[row as usize * ldacc + j0..][..cols];
-        for (v, &val) in sum.iter().enumerate() {
-            let lo = v * l;
-            if lo >= cols {
-                break;
-            }
-            let d = &mut dst[lo..(lo + l).min(cols)];
-            if d.len() == l {
-                let (h, _) = S::as_mut_simd_f32s(d);
-                h[0] = simd.add_f32s(h[0], val);
-            } else {
-                let val = simd.add_f32s(simd.partial_load_f32s(d), val);
-                simd.partial_store_f32s(d, val);
-            }
-        }
+        put_row(simd, &mut acc[row as usize * ldacc + j0..][..cols], sum, true);
     }
 }
 
@@ -454,19 +440,26 @@ fn block<S: Simd, const MR: usize, const NV: usize>(simd: S, p: Shape<'_>, c: &m
 /// [`Epilogue::Add`].
 #[inline(always)]
 fn store<S: Simd, const NV: usize>(simd: S, p: Shape<'_>, c: &mut [f32], at: usize, vals: &[S::f32s; NV], cols: usize) {
+    put_row(simd, &mut c[at..at + cols], vals, p.epilogue == Epilogue::Add);
+}
+
+/// A row's values (whole vectors; the last one's lanes past `row.len()` dropped) into `row`,
+/// added to what it holds when `add`.
+#[inline(always)]
+fn put_row<S: Simd>(simd: S, row: &mut [f32], vals: &[S::f32s], add: bool) {
     let l = S::F32_LANES;
-    let crow = &mut c[at..at + cols];
+    let cols = row.len();
     for (v, &val) in vals.iter().enumerate() {
         let lo = v * l;
         if lo >= cols {
             break;
         }
-        let dst = &mut crow[lo..(lo + l).min(cols)];
+        let dst = &mut row[lo..(lo + l).min(cols)];
         if dst.len() == l {
             let (h, _) = S::as_mut_simd_f32s(dst);
-            h[0] = if p.epilogue == Epilogue::Add { simd.add_f32s(val, h[0]) } else { val };
+            h[0] = if add { simd.add_f32s(val, h[0]) } else { val };
         } else {
-            let val = if p.epilogue == Epilogue::Add { simd.add_f32s(val, simd.partial_load_f32s(dst)) } else { val };
+            let val = if add { simd.add_f32s(val, simd.partial_load_f32s(dst)) } else { val };
             simd.partial_store_f32s(dst, val);
         }
     }

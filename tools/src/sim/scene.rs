@@ -362,6 +362,23 @@ impl Scene {
         Ok(())
     }
 
+    /// Streams the scene's events into `p` up to the first lidar sweep at least `at_s` seconds
+    /// after the first one (that sweep included) and returns its time, or `None` when the scene
+    /// ends before (the examples' reference frame: set the map first).
+    pub fn push_until(&self, p: &Pipeline, at_s: f64) -> liranet::Result<Option<i64>> {
+        let mut first = None;
+        for e in &self.events {
+            e.push(p)?;
+            if let Event::Lidar { t, .. } = e {
+                let f = *first.get_or_insert(*t);
+                if (t - f) as f64 >= at_s * 1e6 {
+                    return Ok(Some(*t));
+                }
+            }
+        }
+        Ok(None)
+    }
+
     /// Writes the scene to `dir` in the documented format.
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
         std::fs::create_dir_all(dir)?;
