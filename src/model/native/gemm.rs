@@ -567,6 +567,20 @@ mod tests {
         assert_eq!(&c[5 * 4 + 1..5 * 4 + 3], &[76.5, 52.0]);
     }
 
+    /// The SIMD levels this machine runs: the scalar fallback always, AVX2 + FMA and AVX-512
+    /// where present.
+    #[cfg(target_arch = "x86_64")]
+    fn simd_levels() -> Vec<&'static str> {
+        let mut levels = vec!["scalar"];
+        if pulp::x86::V3::try_new().is_some() {
+            levels.push("avx2");
+        }
+        if pulp::x86::V4::try_new().is_some() {
+            levels.push("avx512");
+        }
+        levels
+    }
+
     /// Every SIMD level this machine has — the scalar fallback, AVX2 + FMA (8 lanes: 3-vector
     /// panels, 4- to 8-row blocks), AVX-512 (16 lanes) — against the triple loop, with the bias,
     /// the ReLU, the pad-dropping row map and an up-sampled store, for column counts across the
@@ -596,14 +610,7 @@ mod tests {
                     _ => Simd::vectorize(pulp::x86::V4::try_new().expect("checked"), p),
                 }
             };
-            let mut levels = vec!["scalar"];
-            if pulp::x86::V3::try_new().is_some() {
-                levels.push("avx2");
-            }
-            if pulp::x86::V4::try_new().is_some() {
-                levels.push("avx512");
-            }
-            for level in levels {
+            for level in simd_levels() {
                 for up in [false, true] {
                     let scale = if up { 2 } else { 1 };
                     let mut c = vec![-9.0f32; rows * scale * valid * scale * ldc];
@@ -655,14 +662,7 @@ mod tests {
                     want[r as usize * ldacc + j] += prod[i * n + j] + bias[j] as f64;
                 }
             }
-            let mut levels = vec!["scalar"];
-            if pulp::x86::V3::try_new().is_some() {
-                levels.push("avx2");
-            }
-            if pulp::x86::V4::try_new().is_some() {
-                levels.push("avx512");
-            }
-            for level in levels {
+            for level in simd_levels() {
                 let mut acc = before.clone();
                 let p = ScatterAdd { src: Src { a: &a, lda, k, b: &panel.data, ldb: panel.ld, bias: &panel.bias }, n, rows: &rows, acc: &mut acc, ldacc };
                 match level {
