@@ -250,7 +250,8 @@ impl NativeHeader {
         // it, as its own padding. The first convolution's output goes to rows `h₁ + 1` apart with
         // a zero row after each crop's, the second's `[n·h₂, w₂, c]` is `flat` as it is.
         let s2p1 = |l: &ConvLayer| (l.k, l.stride, l.pad) == (3, 2, 1);
-        if s2p1(&self.c1) && s2p1(&self.c2) && s % 2 == 1 && h1 % 2 == 1 && h2 * 2 == h1 + 1 && h1 * 2 == s + 1 {
+        // (`2·h₁ = S + 1` and `2·h₂ = h₁ + 1` hold exactly when `S` and `h₁` are odd.)
+        if s2p1(&self.c1) && s2p1(&self.c2) && h1 * 2 == s + 1 && h2 * 2 == h1 + 1 {
             let (p0, p1) = (s + 1, h1 + 1);
             super::conv::fit(&mut stack, (n * p0 - 1) * s * c);
             stack.par_chunks_mut(p0 * s * c).zip(rois.par_iter()).for_each(|(dst, &r)| {
