@@ -68,6 +68,15 @@ fn bench_radar_graph(c: &mut Criterion) {
     let sweeps: Vec<RadarSweepPoints> = (0..5).map(|_| radar_sweep(&mut rng, 300)).collect();
     for (name, cfg) in [("compact", Config::compact()), ("nuscenes_paper", Config::nuscenes_paper())] {
         c.bench_function(&format!("radar_graph_5x300/{name}"), |b| b.iter(|| black_box(radar::build_graph(&cfg, black_box(&sweeps)))));
+        // What a run builds: the associated pairs alone, their buffers reused from the last call.
+        let mut pairs = Vec::new();
+        c.bench_function(&format!("radar_graph_pairs_5x300/{name}"), |b| {
+            b.iter(|| {
+                let g = radar::build_graph_in(&cfg, black_box(&sweeps), Vec::new(), Vec::new(), std::mem::take(&mut pairs), false);
+                black_box(g.cells_associated);
+                pairs = g.pairs;
+            })
+        });
     }
 }
 

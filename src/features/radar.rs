@@ -128,6 +128,88 @@ pub fn graph_tensor_sizes(cfg: &Config, sweeps: usize) -> (usize, usize) {
     (slots, slots * RADAR_FEATURE_DIM)
 }
 
+/// The cells `(c0, c1, r0, r1)` (inclusive) within the association radius `r` of the point
+/// `(px, py)`, or `None` when the point's window misses the grid; every cell when `r` is ∞.
+#[allow(clippy::too_many_arguments)]
+fn cell_window(px: f32, py: f32, r: f32, res: f32, x0: f32, y0: f32, wr: usize, hr: usize) -> Option<(usize, usize, usize, usize)> {
+    if !r.is_finite() {
+        return Some((0, wr - 1, 0, hr - 1));
+    }
+    let c0 = ((px - r - x0) / res).floor().max(0.0);
+    let c1 = ((px + r - x0) / res).floor().min(wr as f32 - 1.0);
+    let r0 = ((py - r - y0) / res).floor().max(0.0);
+    let r1 = ((py + r - y0) / res).floor().min(hr as f32 - 1.0);
+    if c1 < c0 || r1 < r0 {
+        return None;
+    }
+    Some((c0 as usize, c1 as usize, r0 as usize, r1 as usize))
+}
+
+/// Cells more per row of the K = 1 scratch lists than the grid has: the most lanes of a SIMD
+/// vector (AVX-512's 16).
+const NEAREST_ONE_PAD: usize = 16;
+
+/// The K = 1 association of one sweep's points: for each point, each row of the cells within
+/// the radius in whole SIMD vectors, a cell taking the point when it is within the radius and
+/// strictly nearer than the cell's point so far (so equal distances keep the earlier point, as
+/// the insertion for K > 1 does). A row's window is rounded up to whole vectors: the cells past
+/// its end are more than the radius away (by half a cell at least) or the row's padding (centres
+/// at +∞), so neither takes the point. The squared distance is `dx·dx + dy·dy` rounded as the
+/// scalar expression is (a multiply, then an add: no fused multiply-add), so every SIMD level
+/// gives the same associations. `dist`, `idx`: `[hr, wp]`; `cx`: `[wp]`.
+struct NearestOne<'a> {
+    s: &'a RadarSweepPoints,
+    cx: &'a [f32],
+    cy: &'a [f32],
+    dist: &'a mut [f32],
+    idx: &'a mut [i32],
+    wr: usize,
+    wp: usize,
+    hr: usize,
+    r: f32,
+    r2: f32,
+    res: f32,
+    x0: f32,
+    y0: f32,
+}
+
+impl pulp::WithSimd for NearestOne<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let NearestOne { s, cx, cy, dist, idx, wr, wp, hr, r, r2, res, x0, y0 } = self;
+        let lanes = S::F32_LANES;
+        assert!(lanes <= NEAREST_ONE_PAD && wp >= wr + lanes && cx.len() >= wp && dist.len() >= hr * wp && idx.len() >= hr * wp, "radar association: scratch rows too short");
+        let r2v = simd.splat_f32s(r2);
+        for i in 0..s.len() {
+            let (px, py) = (s.x[i], s.y[i]);
+            let Some((c0, c1, r0, r1)) = cell_window(px, py, r, res, x0, y0, wr, hr) else { continue };
+            let (pxv, iv) = (simd.splat_f32s(px), simd.splat_i32s(i as i32));
+            for row in r0..=r1 {
+                let dy = py - cy[row];
+                let dy2 = simd.splat_f32s(dy * dy);
+                let n = (c1 - c0 + 1).next_multiple_of(lanes);
+                let lo = row * wp + c0;
+                let (d, _) = S::as_mut_simd_f32s(&mut dist[lo..lo + n]);
+                let (ii, _) = S::as_mut_simd_i32s(&mut idx[lo..lo + n]);
+                let (x, _) = S::as_simd_f32s(&cx[c0..c0 + n]);
+                for ((d, ii), &x) in d.iter_mut().zip(ii.iter_mut()).zip(x) {
+                    let dx = simd.sub_f32s(pxv, x);
+                    let d2 = simd.add_f32s(simd.mul_f32s(dx, dx), dy2);
+                    // The old values through `black_box`: otherwise LLVM turns each blend and its
+                    // store into a masked store (`vmaskmovps`), microcoded on AMD's cores and
+                    // most of this loop's time there; a blend and a whole store are cheap on all.
+                    let (od, oi) = (std::hint::black_box(*d), std::hint::black_box(*ii));
+                    let take = simd.and_m32s(simd.less_than_or_equal_f32s(d2, r2v), simd.less_than_f32s(d2, od));
+                    *d = simd.select_f32s(take, d2, od);
+                    *ii = simd.select_i32s(take, iv, oi);
+                }
+            }
+        }
+    }
+}
+
 /// [`build_graph`] into buffers of an earlier graph (from a [`crate::features::Spare`]:
 /// `pairs` cleared and refilled, its lists' memory reused; `index_buf` and `features_buf`
 /// with unspecified contents, grown when too small), the dense tensors only when `dense`
@@ -157,7 +239,11 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<
         o += s.len();
     }
     // Cell centres by column and by row (the values `cell_centre` gives).
-    let cx: Vec<f32> = (0..wr).map(|c| cell_centre(cfg, 0, c).0).collect();
+    // With K = 1 each row of the scratch lists has `NEAREST_ONE_PAD` cells more than the grid
+    // (`wp`), their centres at +∞ (never within reach), so that a point's window of a row is
+    // whole SIMD vectors ([`NearestOne`]).
+    let wp = if k == 1 { wr + NEAREST_ONE_PAD } else { wr };
+    let cx: Vec<f32> = (0..wp).map(|c| if c < wr { cell_centre(cfg, 0, c).0 } else { f32::INFINITY }).collect();
     let cy: Vec<f32> = (0..hr).map(|r| cell_centre(cfg, r, 0).1).collect();
     let r2 = radius_sq(cfg);
     let r = r2.sqrt();
@@ -176,79 +262,74 @@ pub fn build_graph_in(cfg: &Config, sweeps: &[RadarSweepPoints], index_buf: Vec<
             // Taken out of the thread's slot (not borrowed: rayon may run another sweep here).
             let (mut dist, mut idx) = SCRATCH.take();
             dist.clear();
-            dist.resize(cells * k, f32::INFINITY);
+            dist.resize(hr * wp * k, f32::INFINITY);
             idx.clear();
-            idx.resize(cells * k, -1);
-            for i in 0..s.len() {
-                let (px, py) = (s.x[i], s.y[i]);
-                let (c0, c1, r0, r1) = if r.is_finite() {
-                    let c0 = ((px - r - x0) / res).floor().max(0.0);
-                    let c1 = ((px + r - x0) / res).floor().min(wr as f32 - 1.0);
-                    let r0 = ((py - r - y0) / res).floor().max(0.0);
-                    let r1 = ((py + r - y0) / res).floor().min(hr as f32 - 1.0);
-                    if c1 < c0 || r1 < r0 {
-                        continue;
-                    }
-                    (c0 as usize, c1 as usize, r0 as usize, r1 as usize)
-                } else {
-                    (0, wr - 1, 0, hr - 1)
-                };
-                for row in r0..=r1 {
-                    let dy = py - cy[row];
-                    if k == 1 {
-                        // One neighbour (the presets' K): the row's cells as slices, the nearer
-                        // point taken without a branch (the loop vectorises); a later point
-                        // takes a cell only when strictly nearer, as the insertion below does.
-                        let (dy2, lo, hi) = (dy * dy, row * wr + c0, row * wr + c1);
-                        let iv = i as i32;
-                        for ((dd, ii), &x) in dist[lo..=hi].iter_mut().zip(&mut idx[lo..=hi]).zip(&cx[c0..=c1]) {
-                            let dx = px - x;
-                            let d2 = dx * dx + dy2;
-                            let take = d2 <= r2 && d2 < *dd;
-                            *dd = if take { d2 } else { *dd };
-                            *ii = if take { iv } else { *ii };
+            idx.resize(hr * wp * k, -1);
+            if k == 1 {
+                // One neighbour (the presets' K): each point's rows of cells in SIMD.
+                pulp::Arch::new().dispatch(NearestOne { s, cx: &cx, cy: &cy, dist: &mut dist, idx: &mut idx, wr, wp, hr, r, r2, res, x0, y0 });
+            } else {
+                for i in 0..s.len() {
+                    let (px, py) = (s.x[i], s.y[i]);
+                    let Some((c0, c1, r0, r1)) = cell_window(px, py, r, res, x0, y0, wr, hr) else { continue };
+                    for row in r0..=r1 {
+                        let dy = py - cy[row];
+                        for col in c0..=c1 {
+                            let dx = px - cx[col];
+                            let d2 = dx * dx + dy * dy;
+                            if d2 > r2 {
+                                continue;
+                            }
+                            let base = (row * wp + col) * k;
+                            let slot = &mut dist[base..base + k];
+                            if d2 >= slot[k - 1] {
+                                continue;
+                            }
+                            // Insert keeping (distance, index) order: ties stay behind earlier points.
+                            let mut p = k - 1;
+                            while p > 0 && d2 < slot[p - 1] {
+                                slot[p] = slot[p - 1];
+                                idx[base + p] = idx[base + p - 1];
+                                p -= 1;
+                            }
+                            slot[p] = d2;
+                            idx[base + p] = i as i32;
                         }
-                        continue;
-                    }
-                    for col in c0..=c1 {
-                        let dx = px - cx[col];
-                        let d2 = dx * dx + dy * dy;
-                        if d2 > r2 {
-                            continue;
-                        }
-                        let base = (row * wr + col) * k;
-                        let slot = &mut dist[base..base + k];
-                        if d2 >= slot[k - 1] {
-                            continue;
-                        }
-                        // Insert keeping (distance, index) order: ties stay behind earlier points.
-                        let mut p = k - 1;
-                        while p > 0 && d2 < slot[p - 1] {
-                            slot[p] = slot[p - 1];
-                            idx[base + p] = idx[base + p - 1];
-                            p -= 1;
-                        }
-                        slot[p] = d2;
-                        idx[base + p] = i as i32;
                     }
                 }
             }
             // The associated cells in cell order, their points nearest first, global indices.
             let off = offsets[si] as i32;
             let mut associated = 0;
-            for (cell, list) in idx.chunks_exact(k).enumerate() {
-                if list[0] < 0 {
+            // The pairs counted first and stored by index (no growth check per pair), by row
+            // and column (no division per cell); a row without any point skipped whole.
+            let n = idx.iter().filter(|&&j| j >= 0).count();
+            out.cell.resize(n, 0);
+            out.point.resize(n, 0);
+            out.features.resize(n * RADAR_FEATURE_DIM, 0.0);
+            let mut q = 0;
+            for (row, (row_idx, &ccy)) in idx.chunks_exact(wp * k).zip(&cy).enumerate() {
+                let row_idx = &row_idx[..wr * k];
+                if row_idx.iter().all(|&j| j < 0) {
                     continue;
                 }
-                associated += 1;
-                let (ccx, ccy) = (cx[cell % wr], cy[cell / wr]);
-                for &j in list.iter().take_while(|&&j| j >= 0) {
-                    let i = j as usize;
-                    out.cell.push(cell as u32);
-                    out.point.push(j + off);
-                    out.features.extend_from_slice(&[s.x[i], s.y[i], s.rcs[i], s.vx[i], s.vy[i], s.x[i] - ccx, s.y[i] - ccy]);
+                for (col, (list, &ccx)) in row_idx.chunks_exact(k).zip(&cx).enumerate() {
+                    if list[0] < 0 {
+                        continue;
+                    }
+                    associated += 1;
+                    let cell = (row * wr + col) as u32;
+                    for &j in list.iter().take_while(|&&j| j >= 0) {
+                        let i = j as usize;
+                        let (x, y) = (s.x[i], s.y[i]);
+                        out.cell[q] = cell;
+                        out.point[q] = j + off;
+                        out.features[q * RADAR_FEATURE_DIM..(q + 1) * RADAR_FEATURE_DIM].copy_from_slice(&[x, y, s.rcs[i], s.vx[i], s.vy[i], x - ccx, y - ccy]);
+                        q += 1;
+                    }
                 }
             }
+            debug_assert_eq!(q, n);
             SCRATCH.set((dist, idx));
             associated
         })
@@ -346,6 +427,52 @@ mod tests {
             let sweeps: Vec<_> = (0..3).map(|i| random_sweep(&mut rng, 20 + i * 15, 14.0)).collect();
             let g = build_graph(&cfg, &sweeps);
             assert_eq!(g.index.data, brute_force(&cfg, &sweeps), "K={k} d={d:?}");
+        }
+    }
+
+    /// The K = 1 association in SIMD at every level this machine has (the scalar fallback,
+    /// AVX2, AVX-512) gives the brute force's points, ties included (a point given twice: the
+    /// earlier keeps the cells; rows of cells across the lane boundaries).
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn nearest_one_is_the_brute_force_at_every_simd_level() {
+        use pulp::{Simd, WithSimd};
+        let mut rng = Lcg(5);
+        for d in [Some(1.0), Some(4.5), Some(9.0), None] {
+            let cfg = small_cfg(1, d);
+            let mut sweep = random_sweep(&mut rng, 40, 10.0);
+            // A point that holds a cell, given again as point 40.
+            let held = *brute_force(&cfg, std::slice::from_ref(&sweep)).iter().find(|&&j| j >= 0).expect("a cell associated") as usize;
+            for v in [&mut sweep.x, &mut sweep.y, &mut sweep.rcs, &mut sweep.vx, &mut sweep.vy, &mut sweep.age_s] {
+                let again = v[held];
+                v.push(again);
+            }
+            let want = brute_force(&cfg, std::slice::from_ref(&sweep));
+            let dims = cfg.dims();
+            let (hr, wr) = (dims.radar_height, dims.radar_width);
+            let wp = wr + NEAREST_ONE_PAD;
+            let cx: Vec<f32> = (0..wp).map(|c| if c < wr { cell_centre(&cfg, 0, c).0 } else { f32::INFINITY }).collect();
+            let cy: Vec<f32> = (0..hr).map(|r| cell_centre(&cfg, r, 0).1).collect();
+            let r2 = radius_sq(&cfg);
+            let mut levels = vec!["scalar"];
+            if pulp::x86::V3::try_new().is_some() {
+                levels.push("avx2");
+            }
+            if pulp::x86::V4::try_new().is_some() {
+                levels.push("avx512");
+            }
+            for level in levels {
+                let (mut dist, mut idx) = (vec![f32::INFINITY; hr * wp], vec![-1i32; hr * wp]);
+                let op = NearestOne { s: &sweep, cx: &cx, cy: &cy, dist: &mut dist, idx: &mut idx, wr, wp, hr, r: r2.sqrt(), r2, res: cfg.radar_resolution_m() as f32, x0: cfg.lidar.x_min as f32, y0: cfg.lidar.y_min as f32 };
+                match level {
+                    "scalar" => op.with_simd(pulp::Scalar::new()),
+                    "avx2" => Simd::vectorize(pulp::x86::V3::try_new().expect("checked"), op),
+                    _ => Simd::vectorize(pulp::x86::V4::try_new().expect("checked"), op),
+                }
+                let idx: Vec<i32> = idx.chunks_exact(wp).flat_map(|row| row[..wr].iter().copied()).collect();
+                assert_eq!(idx, want, "d = {d:?}, {level}");
+                assert!(idx.contains(&(held as i32)) && !idx.contains(&40), "the repeated point loses every tie");
+            }
         }
     }
 

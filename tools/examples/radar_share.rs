@@ -39,6 +39,9 @@ struct Args {
     /// Timed runs of each side (after 20 untimed ones).
     #[arg(long, default_value_t = 400)]
     iters: usize,
+    /// The boxes' score threshold of both sides (default: each pipeline's own).
+    #[arg(long)]
+    score_threshold: Option<f64>,
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -56,13 +59,16 @@ struct Side {
     t_ref: i64,
 }
 
-fn side(model: &PathBuf, scene: &Scene, at: f64) -> Side {
+fn side(model: &PathBuf, scene: &Scene, at: f64, score_threshold: Option<f64>) -> Side {
     let (mut cfg, _) = liranet::model::weights::read_configs(model).expect("weights metadata");
     cfg.device = DeviceKind::Cpu;
     let device = liranet::model::device::device_for(DeviceKind::Cpu).expect("cpu device");
     let (net, _) = liranet::model::weights::load(model, &cfg, &device).expect("load weights");
     let pipeline = Pipeline::new(cfg.clone()).expect("pipeline config");
     pipeline.load_model(model).expect("pipeline weights");
+    if let Some(t) = score_threshold {
+        pipeline.set_decode_config(liranet::decode::DecodeConfig { score_threshold: t, ..pipeline.decode_config() });
+    }
     scene.set_map(&pipeline).expect("map");
     let at = at.max(cfg.history_window_s());
     let t_ref = scene.push_until(&pipeline, at).expect("push").expect("no lidar sweep late enough");
@@ -73,7 +79,7 @@ fn side(model: &PathBuf, scene: &Scene, at: f64) -> Side {
 fn main() {
     let args = Args::parse();
     let scene = Scene::simulate(&SceneConfig::new(args.seed, 2.0 + args.at));
-    let sides = [side(&args.model, &scene, args.at), side(&args.radar_off_model, &scene, args.at)];
+    let sides = [side(&args.model, &scene, args.at, args.score_threshold), side(&args.radar_off_model, &scene, args.at, args.score_threshold)];
     assert_eq!(sides[0].t_ref, sides[1].t_ref, "both sides at the same frame");
     assert!(sides[0].inputs.radar.sweeps() > 0 && sides[1].inputs.radar.sweeps() == 0, "the first model takes radar, the second not");
     // One run of a side: (layer, op, ms) in order.

@@ -262,15 +262,29 @@ impl NativeDense {
         let (h, w) = self.lidar[i].out_hw(prev.h, prev.w);
         // Every channel written by one of the stems.
         let mut x = self.pool.act(h, w, lc + mc + r);
-        const NAMES: [[&str; 3]; 2] = [["lidar_stem2", "map_stem2", "radar_down1"], ["lidar_stem3", "map_stem3", "radar_down2"]];
-        self.lidar[i].forward_into(prev.slice(0, lp), &mut x, 0);
-        mark(NAMES[i - 1][0], "conv");
-        self.map[i].forward_into(prev.slice(lp, mp), &mut x, lc);
-        mark(NAMES[i - 1][1], "conv");
-        if r > 0 {
-            self.radar_down[i - 1].forward_into(prev.slice(lp + mp, r), &mut x, lc + mc);
-            mark(NAMES[i - 1][2], "conv");
+        // The map stem and the radar convolution (a few channels: a few MFLOP, too little to
+        // split across the threads without waiting on the split more than computing) on one
+        // thread, into a small activation of their own, beside the lidar stem's tiles on the
+        // others; then copied into their slice of the concatenation.
+        let mut side = self.pool.act(h, w, mc + r);
+        rayon::join(
+            || self.lidar[i].forward_into(prev.slice(0, lp), &mut x, 0),
+            || {
+                let (ldc, map) = (side.c, &self.map[i]);
+                map.conv.forward_into_here(prev.slice(lp, mp), &mut side.data, ldc, 0, map.relu);
+                if r > 0 {
+                    let down = &self.radar_down[i - 1];
+                    down.conv.forward_into_here(prev.slice(lp + mp, r), &mut side.data, ldc, mc, down.relu);
+                }
+            },
+        );
+        let ldc = x.c;
+        for (d, s) in x.data.chunks_exact_mut(ldc).zip(side.data.chunks_exact(mc + r)) {
+            d[lc..].copy_from_slice(s);
         }
+        self.pool.give_act(side);
+        const NAMES: [&str; 2] = ["scale2", "scale3"];
+        mark(NAMES[i - 1], "stems");
         x
     }
 
