@@ -521,12 +521,28 @@ impl ConvLayer {
         self.forward_into_resized(x, dst, ldc, off, relu, (oh, ow));
     }
 
+    /// True when [`Self::forward_into_cat`] takes an input `w` pixels wide (the 3×3 convolutions
+    /// through a slab).
+    pub fn takes_two_parts(&self, w: usize) -> bool {
+        let (_, ow) = self.out_hw(1, w);
+        self.k == 3 && self.pad == 1 && (self.stride == 1 || self.stride == 2) && ow >= 4
+    }
+
+    /// [`Self::forward_into`] of the concatenation `[x | extra]` (two activations of one size,
+    /// their channels one after the other) without building it: the 3×3 convolutions copy their
+    /// input rows into a padded slab anyway, and take each pixel's channels from both there.
+    pub fn forward_into_cat(&self, x: View<'_>, extra: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
+        assert!(self.takes_two_parts(x.w), "conv: an input in two parts only for the 3×3 convolutions through a slab");
+        let (oh, ow) = self.out_hw(x.h, x.w);
+        self.forward_tiles(x, Some(extra), dst, ldc, off, relu, (oh, ow), true, None);
+    }
+
     /// [`Self::forward_into`] with the output nearest-resized to `[dh, dw]` (`to`) as it is
     /// stored — burn-flex's nearest rule, as [`resize_into`] applies it — so that a branch whose
     /// output is up-sampled into its block's concatenation writes it there directly, each
     /// computed pixel stored into the destination pixels that pick it.
     pub fn forward_into_resized(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize)) {
-        self.forward_tiles(x, dst, ldc, off, relu, to, true, None);
+        self.forward_tiles(x, None, dst, ldc, off, relu, to, true, None);
     }
 
     /// [`Self::forward_into`] on the calling thread alone, tile after tile: for a convolution of
@@ -534,7 +550,7 @@ impl ConvLayer {
     /// crop a task), where splitting its dozen rows across the threads cost more than it gave.
     pub fn forward_into_here(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
         let (oh, ow) = self.out_hw(x.h, x.w);
-        self.forward_tiles(x, dst, ldc, off, relu, (oh, ow), false, None);
+        self.forward_tiles(x, None, dst, ldc, off, relu, (oh, ow), false, None);
     }
 
     /// [`Self::forward_into`] with output row `y` stored into destination row `rows[y]` (rows
@@ -546,15 +562,17 @@ impl ConvLayer {
         assert!(rows.len() == oh && rows.windows(2).all(|w| w[0] < w[1]), "conv: a map of {} increasing rows for {oh} output rows", rows.len());
         let dh = rows.last().map_or(0, |&r| r as usize + 1);
         let maps = (rows.iter().map(|&r| (r, r + 1)).collect(), (0..ow as u32).map(|c| (c, c + 1)).collect());
-        self.forward_tiles(x, dst, ldc, off, relu, (dh, ow), true, Some(maps));
+        self.forward_tiles(x, None, dst, ldc, off, relu, (dh, ow), true, Some(maps));
     }
 
     /// The convolution, its tiles on rayon's threads when `parallel`; through `maps` (the
     /// destination rows and columns of each output row and column) when given, else those of a
     /// nearest resize to `to`.
     #[allow(clippy::too_many_arguments, clippy::type_complexity)]
-    fn forward_tiles(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize), parallel: bool, maps: Option<(Vec<(u32, u32)>, Vec<(u32, u32)>)>) {
-        assert_eq!(x.c, self.cin, "conv: input has {} channels, the layer takes {}", x.c, self.cin);
+    fn forward_tiles(&self, x: View<'_>, extra: Option<View<'_>>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize), parallel: bool, maps: Option<(Vec<(u32, u32)>, Vec<(u32, u32)>)>) {
+        let cin = x.c + extra.map_or(0, |e| e.c);
+        assert_eq!(cin, self.cin, "conv: input has {cin} channels, the layer takes {}", self.cin);
+        assert!(extra.is_none_or(|e| (e.h, e.w) == (x.h, x.w)), "conv: the two parts of the input differ in size");
         let (oh, ow) = self.out_hw(x.h, x.w);
         let (dh, dw) = to;
         assert!(dh >= oh && dw >= ow, "conv: resizing {oh} × {ow} to {dh} × {dw} is not an up-sampling");
@@ -596,7 +614,7 @@ impl ConvLayer {
                     }
                     let slab = &mut buf[..slab_len];
                     for (i, srow) in slab.chunks_exact_mut(wp * cin).enumerate() {
-                        padded_row(x, (y0 + i) as isize - 1, srow);
+                        padded_row(x, extra, (y0 + i) as isize - 1, srow);
                     }
                     // The last row's two pad columns are not needed (and would read past the slab).
                     let m = r * wp - 2;
@@ -637,7 +655,7 @@ impl ConvLayer {
                     // goes to slab row j / 2 (even j) or r + 1 + j / 2 (odd j).
                     for j in 0..2 * r + 1 {
                         let at = if j % 2 == 0 { j / 2 } else { r + 1 + j / 2 };
-                        padded_row(x, (2 * y0 + j) as isize - 1, &mut slab[at * row_len..(at + 1) * row_len]);
+                        padded_row(x, extra, (2 * y0 + j) as isize - 1, &mut slab[at * row_len..(at + 1) * row_len]);
                     }
                     // The last output row's rows from x = ow on are not needed (and would read
                     // past the slab's last row). Kernel row 0 reads the even rows from slab row
@@ -652,6 +670,7 @@ impl ConvLayer {
         }
         // Tiles of whole output rows, about TILE_FLOATS of im2col each, and at least one tile per
         // thread when there are enough rows.
+        assert!(extra.is_none(), "conv: an input in two parts only for the 3×3 convolutions");
         let rows = (TILE_FLOATS / (ow * kk.max(1))).max(1).min(by_threads);
         if self.k == 1 && self.stride == 1 && self.pad == 0 {
             each_tile(plan.tiles(dst, rows), parallel, |(y0, r, c)| {
@@ -798,8 +817,9 @@ impl pulp::WithSimd for SparseTile<'_> {
 /// Input row `iy` of `x` (zeros when it lies in the padding) into `srow`, a slab row of `x.c`
 /// channels a pixel: one zero pixel, the row's `w` pixels, then zero pixels to the end (one, or
 /// two when the slab's width was rounded up to an even count).
-fn padded_row(x: View<'_>, iy: isize, srow: &mut [f32]) {
-    let (h, w, cin) = (x.h, x.w, x.c);
+fn padded_row(x: View<'_>, extra: Option<View<'_>>, iy: isize, srow: &mut [f32]) {
+    let (h, w) = (x.h, x.w);
+    let cin = x.c + extra.map_or(0, |e| e.c);
     if iy < 0 || iy as usize >= h {
         srow.fill(0.0);
         return;
@@ -808,12 +828,24 @@ fn padded_row(x: View<'_>, iy: isize, srow: &mut [f32]) {
     srow[..cin].fill(0.0);
     srow[(w + 1) * cin..].fill(0.0);
     let inner = &mut srow[cin..(w + 1) * cin];
-    if x.stride == cin && x.off == 0 {
-        inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]);
-    } else {
-        for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
-            let at = (base + px) * x.stride + x.off;
-            copy_run(d, &x.data[at..at + cin]);
+    match extra {
+        None if x.stride == cin && x.off == 0 => inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]),
+        None => {
+            for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
+                let at = (base + px) * x.stride + x.off;
+                copy_run(d, &x.data[at..at + cin]);
+            }
+        }
+        // Each pixel's channels of `x`, then those of `extra`: the concatenation `[x | extra]`
+        // read where its two parts lie.
+        Some(e) => {
+            for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
+                let (a, b) = d.split_at_mut(x.c);
+                let at = (base + px) * x.stride + x.off;
+                copy_run(a, &x.data[at..at + x.c]);
+                let at = (base + px) * e.stride + e.off;
+                copy_run(b, &e.data[at..at + e.c]);
+            }
         }
     }
 }
@@ -928,6 +960,39 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A 3×3 convolution of `[x | e]` read from its two parts (`forward_into_cat`) is the
+    /// convolution of the concatenation built first, bit for bit (stride 1 and 2; the second
+    /// part a channel slice of a wider activation); the other shapes do not take two parts.
+    #[test]
+    fn convolution_of_two_parts_equals_that_of_their_concatenation() {
+        let d = Device::flex();
+        for (ca, cb, cout, s, h, w) in [(5, 3, 7, 1, 9, 11), (4, 4, 9, 2, 13, 10), (40, 4, 24, 1, 12, 12)] {
+            let cin = ca + cb;
+            let conv = Conv2dConfig::new([cin, cout], [3, 3]).with_stride([s, s]).with_padding(PaddingConfig2d::Explicit(1, 1, 1, 1)).init(&d);
+            let layer = ConvLayer::from_burn(&conv).unwrap();
+            let cat = Act::from_chw(&rand(cin * h * w, 31), cin, h, w);
+            // The first part alone, the second as channels 2 .. 2 + cb of a wider activation.
+            let mut a = Act::zeros(h, w, ca);
+            let mut b = Act::zeros(h, w, cb + 3);
+            for px in 0..h * w {
+                a.data[px * ca..(px + 1) * ca].copy_from_slice(&cat.data[px * cin..px * cin + ca]);
+                b.data[px * (cb + 3) + 2..px * (cb + 3) + 2 + cb].copy_from_slice(&cat.data[px * cin + ca..(px + 1) * cin]);
+            }
+            let (oh, ow) = layer.out_hw(h, w);
+            let mut want = vec![0.0f32; oh * ow * cout];
+            layer.forward_into(cat.view(), &mut want, cout, 0, true);
+            assert!(layer.takes_two_parts(w));
+            let mut got = vec![f32::NAN; oh * ow * (cout + 1)];
+            layer.forward_into_cat(a.view(), b.slice(2, cb), &mut got, cout + 1, 1, true);
+            for (px, g) in got.chunks_exact(cout + 1).enumerate() {
+                assert!(g[0].is_nan(), "({ca}+{cb}, s{s}): channel outside the slice written");
+                assert_eq!(&g[1..], &want[px * cout..(px + 1) * cout], "({ca}+{cb}, s{s}): pixel {px}");
+            }
+        }
+        let one = ConvLayer::from_burn(&Conv2dConfig::new([4, 4], [1, 1]).init(&d)).unwrap();
+        assert!(!one.takes_two_parts(16), "a 1×1 convolution reads its input where it lies");
     }
 
     /// A convolution stored up-sampled (`forward_into_resized`) equals the convolution into a

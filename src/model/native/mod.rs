@@ -85,12 +85,21 @@ struct Block {
 impl Block {
     /// The block on its three inputs (the same view three times but for block 1), at `x1`'s size.
     /// `names` are its layers' names for `mark` (b1, b2, b4a, b4b, fuse: [`NativeDense::forward_marked`]).
-    fn forward(&self, x1: View<'_>, x2: View<'_>, x4: View<'_>, pool: &Pool, names: [&'static str; 5], mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
+    /// `x1_extra`: more channels of `x1` kept apart (the radar features beside the first
+    /// scale's stems: the first branch reads `[x1 | x1_extra]`).
+    #[allow(clippy::too_many_arguments)]
+    fn forward(&self, x1: View<'_>, x1_extra: Option<View<'_>>, x2: View<'_>, x4: View<'_>, pool: &Pool, names: [&'static str; 5], mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
         let (h, w) = self.b1.out_hw(x1.h, x1.w);
         let b = self.branch;
         // Every channel of the concatenation is written by one of the three branches.
         let mut cat = pool.act(h, w, 3 * b);
-        self.b1.forward_into(x1, &mut cat, 0);
+        match x1_extra {
+            Some(e) => {
+                let ldc = cat.c;
+                self.b1.conv.forward_into_cat(x1, e, &mut cat.data, ldc, 0, self.b1.relu);
+            }
+            None => self.b1.forward_into(x1, &mut cat, 0),
+        }
         mark(names[0], "conv");
         let mut branch_into = |layers: &[(&Layer, &'static str)], x: View<'_>, cat: &mut Act, off: usize| {
             // The last layer writes straight into the slice, up-sampled to the block's size as
@@ -256,7 +265,9 @@ impl NativeDense {
 
     /// Scale `i` (1 or 2) of the stems' concatenation `[lidar | map | radar]` from scale `i − 1`'s:
     /// each modality's stem convolves its own slice of the previous scale into its slice.
-    fn next_scale(&self, i: usize, prev: &Act, r: usize, mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
+    /// The stems of scale `i + 1` on scale `i`'s `[lidar | map | radar]` (`prev`), the radar
+    /// part `radar` (`r` channels: in `prev` or kept apart).
+    fn next_scale(&self, i: usize, prev: &Act, radar: Option<View<'_>>, r: usize, mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
         let (lp, mp) = (self.lidar[i - 1].conv.cout, self.map[i - 1].conv.cout);
         let (lc, mc) = (self.lidar[i].conv.cout, self.map[i].conv.cout);
         let (h, w) = self.lidar[i].out_hw(prev.h, prev.w);
@@ -272,9 +283,9 @@ impl NativeDense {
             || {
                 let (ldc, map) = (side.c, &self.map[i]);
                 map.conv.forward_into_here(prev.slice(lp, mp), &mut side.data, ldc, 0, map.relu);
-                if r > 0 {
+                if let Some(radar) = radar {
                     let down = &self.radar_down[i - 1];
-                    down.conv.forward_into_here(prev.slice(lp + mp, r), &mut side.data, ldc, mc, down.relu);
+                    down.conv.forward_into_here(radar, &mut side.data, ldc, mc, down.relu);
                 }
             },
         );
@@ -352,7 +363,16 @@ impl NativeDense {
         let (l1c, m1c) = (self.lidar[0].conv.cout, self.map[0].conv.cout);
         // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
         let (h1, w1) = self.lidar[0].out_hw(lidar_chw[1], lidar_chw[2]);
-        let mut x1 = pool.act(h1, w1, l1c + m1c + r); // every channel written below
+        // The radar features at the first scale's size stay where the module (or the caller)
+        // left them: the first block's first branch reads `[x1 | radar]` through its slab and
+        // radar_down1 reads them alone, so they are never copied into the concatenation.
+        let radar_hw = match &radar {
+            RadarIn::None => None,
+            RadarIn::Ready(a) => Some((a.h, a.w)),
+            RadarIn::Graph(_, graph, _) => Some(graph.grid),
+        };
+        let apart = r > 0 && radar_hw == Some((h1, w1)) && self.block1.b1.conv.takes_two_parts(w1);
+        let mut x1 = pool.act(h1, w1, l1c + m1c + if apart { 0 } else { r }); // every channel written below
         let ldc1 = x1.c;
         let computed = match radar {
             // The radar module beside the first two stems (neither reads the other's output):
@@ -382,25 +402,33 @@ impl NativeDense {
         };
         if let Some(ra) = ra {
             assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
-            resize_into(ra.view(), h1, w1, &mut x1.data, ldc1, l1c + m1c);
-            mark("radar_module", "resize");
+            if !apart {
+                resize_into(ra.view(), h1, w1, &mut x1.data, ldc1, l1c + m1c);
+                mark("radar_module", "resize");
+            }
         }
+        let radar1 = match ra {
+            Some(ra) if apart => Some(ra.view()),
+            Some(_) => Some(x1.slice(l1c + m1c, r)),
+            None => None,
+        };
+        let x2 = self.next_scale(1, &x1, radar1, r, mark);
+        let (l2c, m2c) = (self.lidar[1].conv.cout, self.map[1].conv.cout);
+        let x3 = self.next_scale(2, &x2, (r > 0).then(|| x2.slice(l2c + m2c, r)), r, mark);
+        let give = |a: Act| pool.give_act(a);
+        give(xm);
+        let b1 = self.block1.forward(x1.view(), ra.filter(|_| apart).map(|a| a.view()), x2.view(), x3.view(), pool, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], mark);
+        [x1, x2, x3].into_iter().for_each(give);
         if let Some((module, a)) = computed {
             module.recycle(a);
         }
-        let x2 = self.next_scale(1, &x1, r, mark);
-        let x3 = self.next_scale(2, &x2, r, mark);
-        let give = |a: Act| pool.give_act(a);
-        give(xm);
-        let b1 = self.block1.forward(x1.view(), x2.view(), x3.view(), pool, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], mark);
-        [x1, x2, x3].into_iter().for_each(give);
         let d2 = self.down2.forward(b1.view(), pool);
         mark("down2", "conv");
-        let b2 = self.block2.forward(d2.view(), d2.view(), d2.view(), pool, ["block2.b1", "block2.b2", "block2.b4a", "block2.b4b", "block2"], mark);
+        let b2 = self.block2.forward(d2.view(), None, d2.view(), d2.view(), pool, ["block2.b1", "block2.b2", "block2.b4a", "block2.b4b", "block2"], mark);
         give(d2);
         let d3 = self.down3.forward(b2.view(), pool);
         mark("down3", "conv");
-        let b3 = self.block3.forward(d3.view(), d3.view(), d3.view(), pool, ["block3.b1", "block3.b2", "block3.b4a", "block3.b4b", "block3"], mark);
+        let b3 = self.block3.forward(d3.view(), None, d3.view(), d3.view(), pool, ["block3.b1", "block3.b2", "block3.b4a", "block3.b4b", "block3"], mark);
         give(d3);
         // Feature pyramid: p2 = lateral2(b2) + up(lateral3(b3)); p1 = relu(lateral1(b1) + up(p2)).
         let p3 = self.lateral[2].forward(b3.view(), pool);
