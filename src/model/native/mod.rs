@@ -264,10 +264,11 @@ impl NativeDense {
     }
 
     /// Scale `i` (1 or 2) of the stems' concatenation `[lidar | map | radar]` from scale `i − 1`'s:
-    /// each modality's stem convolves its own slice of the previous scale into its slice.
-    /// The stems of scale `i + 1` on scale `i`'s `[lidar | map | radar]` (`prev`), the radar
-    /// part `radar` (`r` channels: in `prev` or kept apart).
-    fn next_scale(&self, i: usize, prev: &Act, radar: Option<View<'_>>, r: usize, mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
+    /// each modality's stem convolves its own part of the previous scale into its slice (the
+    /// lidar and map parts in `prev`, the radar part `radar` in `prev` or kept apart; marked as
+    /// one step, `("scale2" | "scale3", "stems")`).
+    fn next_scale(&self, i: usize, prev: &Act, radar: Option<View<'_>>, mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
+        let r = radar.map_or(0, |v| v.c);
         let (lp, mp) = (self.lidar[i - 1].conv.cout, self.map[i - 1].conv.cout);
         let (lc, mc) = (self.lidar[i].conv.cout, self.map[i].conv.cout);
         let (h, w) = self.lidar[i].out_hw(prev.h, prev.w);
@@ -412,9 +413,9 @@ impl NativeDense {
             Some(_) => Some(x1.slice(l1c + m1c, r)),
             None => None,
         };
-        let x2 = self.next_scale(1, &x1, radar1, r, mark);
+        let x2 = self.next_scale(1, &x1, radar1, mark);
         let (l2c, m2c) = (self.lidar[1].conv.cout, self.map[1].conv.cout);
-        let x3 = self.next_scale(2, &x2, (r > 0).then(|| x2.slice(l2c + m2c, r)), r, mark);
+        let x3 = self.next_scale(2, &x2, (r > 0).then(|| x2.slice(l2c + m2c, r)), mark);
         let give = |a: Act| pool.give_act(a);
         give(xm);
         let b1 = self.block1.forward(x1.view(), ra.filter(|_| apart).map(|a| a.view()), x2.view(), x3.view(), pool, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], mark);
