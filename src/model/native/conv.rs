@@ -814,8 +814,8 @@ impl pulp::WithSimd for SparseTile<'_> {
     }
 }
 
-/// Input row `iy` of `x` (zeros when it lies in the padding) into `srow`, a slab row of `x.c`
-/// channels a pixel: one zero pixel, the row's `w` pixels, then zero pixels to the end (one, or
+/// Input row `iy` of `x` — of `[x | extra]` when `extra` is given — (zeros when it lies in the
+/// padding) into `srow`, a slab row of all those channels a pixel: one zero pixel, the row's `w` pixels, then zero pixels to the end (one, or
 /// two when the slab's width was rounded up to an even count).
 fn padded_row(x: View<'_>, extra: Option<View<'_>>, iy: isize, srow: &mut [f32]) {
     let (h, w) = (x.h, x.w);
@@ -828,21 +828,16 @@ fn padded_row(x: View<'_>, extra: Option<View<'_>>, iy: isize, srow: &mut [f32])
     srow[..cin].fill(0.0);
     srow[(w + 1) * cin..].fill(0.0);
     let inner = &mut srow[cin..(w + 1) * cin];
-    match extra {
-        None if x.stride == cin && x.off == 0 => inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]),
-        None => {
-            for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
-                let at = (base + px) * x.stride + x.off;
-                copy_run(d, &x.data[at..at + cin]);
-            }
-        }
-        // Each pixel's channels of `x`, then those of `extra`: the concatenation `[x | extra]`
-        // read where its two parts lie.
-        Some(e) => {
-            for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
-                let (a, b) = d.split_at_mut(x.c);
-                let at = (base + px) * x.stride + x.off;
-                copy_run(a, &x.data[at..at + x.c]);
+    if extra.is_none() && x.stride == cin && x.off == 0 {
+        inner.copy_from_slice(&x.data[base * cin..(base + w) * cin]);
+    } else {
+        // Each pixel's channels of `x`, then those of `extra` when given: the concatenation
+        // `[x | extra]` read where its two parts lie.
+        for (px, d) in inner.chunks_exact_mut(cin).enumerate() {
+            let (a, b) = d.split_at_mut(x.c);
+            let at = (base + px) * x.stride + x.off;
+            copy_run(a, &x.data[at..at + x.c]);
+            if let Some(e) = extra {
                 let at = (base + px) * e.stride + e.off;
                 copy_run(b, &e.data[at..at + e.c]);
             }
