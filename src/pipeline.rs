@@ -593,26 +593,37 @@ impl Pipeline {
         // --- motion compensation ----------------------------------------------------------
         let transforms: Vec<Option<Pose>> =
             slots.iter().map(|s| s.as_ref().map(|s| motion::lidar_to_reference(&poses, s, &reference))).collect();
+        // The radar's motion compensation runs in the features step's radar branch, beside the
+        // lidar voxelisation (neither reads the other's output); here only which frames each
+        // sweep keeps: the newest ones when a sweep holds more than the limit.
         let mut sensors: Vec<u32> = Vec::new();
-        let mut radar_sweeps = Vec::with_capacity(m);
-        for frames in &radar_frames {
-            let mut pts = RadarSweepPoints::default();
-            // Keep the newest detections when a sweep holds more than the limit.
-            let mut total = 0usize;
-            let mut first = frames.len();
-            while first > 0 && total + frames[first - 1].points.len() <= cfg.radar.max_points_per_sweep {
-                first -= 1;
-                total += frames[first].points.len();
-            }
-            for f in &frames[first..] {
-                if !sensors.contains(&f.sensor_id) {
-                    sensors.push(f.sensor_id);
+        let firsts: Vec<usize> = radar_frames
+            .iter()
+            .map(|frames| {
+                let mut total = 0usize;
+                let mut first = frames.len();
+                while first > 0 && total + frames[first - 1].points.len() <= cfg.radar.max_points_per_sweep {
+                    first -= 1;
+                    total += frames[first].points.len();
                 }
-            }
-            motion::radar_to_reference(&poses, &frames[first..], &reference, t_ref, cfg.buffer.velocity_window_s, &mut pts)?;
-            radar_sweeps.push(pts);
-        }
+                for f in &frames[first..] {
+                    if !sensors.contains(&f.sensor_id) {
+                        sensors.push(f.sensor_id);
+                    }
+                }
+                first
+            })
+            .collect();
         sensors.sort_unstable();
+        let radar_motion = || -> Result<Vec<RadarSweepPoints>> {
+            let mut sweeps = Vec::with_capacity(m);
+            for (frames, &first) in radar_frames.iter().zip(&firsts) {
+                let mut pts = RadarSweepPoints::default();
+                motion::radar_to_reference(&poses, &frames[first..], &reference, t_ref, cfg.buffer.velocity_window_s, &mut pts)?;
+                sweeps.push(pts);
+            }
+            Ok(sweeps)
+        };
         let t2 = Instant::now();
         // --- features -----------------------------------------------------------------------
         let lidar_slots: Vec<lidar::SweepSlot<'_>> =
@@ -620,7 +631,7 @@ impl Pipeline {
         // The spare buffers are taken out here, not locked through the join: its closures run on
         // rayon's workers, and one waiting inside them may start another run's join.
         let d = cfg.dims();
-        let (index_len, features_len) = radar::graph_tensor_sizes(cfg, radar_sweeps.len());
+        let (index_len, features_len) = radar::graph_tensor_sizes(cfg, m);
         let (occ_buf, index_buf, features_buf, pairs_buf, map_buf) = {
             let mut spare = lock(&self.spare);
             let occ_len = lidar_slots.len() * d.z_bins * d.height * d.width;
@@ -629,12 +640,15 @@ impl Pipeline {
         };
         let mut occ = Tensor { shape: Vec::new(), data: occ_buf };
         let since = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
-        let ((in_grid, lidar_ms), ((graph, radar_graph_ms), (map_t, map_ms))) = rayon::join(
+        let ((in_grid, lidar_ms), radar_and_map) = rayon::join(
             || {
                 let t = Instant::now();
                 (lidar::voxelize_into(cfg, &lidar_slots, &mut occ), since(t))
             },
-            || {
+            || -> Result<_> {
+                let t = Instant::now();
+                let radar_sweeps = radar_motion()?;
+                let radar_motion_ms = since(t);
                 let t = Instant::now();
                 let g = radar::build_graph_in(cfg, &radar_sweeps, index_buf, features_buf, pairs_buf, dense_radar);
                 let tg = since(t);
@@ -643,9 +657,10 @@ impl Pipeline {
                     Some(mp) => map::resample_in(cfg, mp, &reference, map_buf),
                     None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, map_buf),
                 };
-                ((g, tg), (mt, since(t)))
+                Ok((radar_sweeps, radar_motion_ms, (g, tg), (mt, since(t))))
             },
         );
+        let (radar_sweeps, radar_motion_ms, (graph, radar_graph_ms), (map_t, map_ms)) = radar_and_map?;
         let t3 = Instant::now();
         // --- what was missing ---------------------------------------------------------------
         let stale_us = us(cfg.radar.stale_after_s);
@@ -711,7 +726,7 @@ impl Pipeline {
                 radars,
                 pose_extrapolated_us,
                 degraded: flags,
-                timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2), features_ms: ms(t2, t3), lidar_ms, radar_graph_ms, map_ms },
+                timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2) + radar_motion_ms, features_ms: (ms(t2, t3) - radar_motion_ms).max(0.0), lidar_ms, radar_graph_ms, map_ms },
             },
         })
     }

@@ -16,10 +16,13 @@ use crate::geometry::Pose;
 pub struct StageTimings {
     /// Taking snapshots of the buffers and selecting sweeps.
     pub buffering_ms: f64,
-    /// Motion compensation (pose interpolation, radar velocity compensation).
+    /// Motion compensation (pose interpolation, radar velocity compensation). The radar's part
+    /// runs in the features step's radar branch, beside the lidar voxelisation; its time is
+    /// counted here and not in `features_ms`, so that the two still add up to their wall time.
     pub motion_ms: f64,
     /// Lidar voxelisation, radar graph and map resampling (run side by side: this is the
-    /// step's wall time; the three below are each part's own).
+    /// step's wall time, less the radar's motion compensation; the three below are each
+    /// part's own).
     pub features_ms: f64,
     /// Of the features step: the lidar voxelisation.
     pub lidar_ms: f64,

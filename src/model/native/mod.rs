@@ -173,9 +173,8 @@ enum RadarIn<'a> {
     None,
     /// The module's output, computed by the caller.
     Ready(&'a Act),
-    /// The module on this graph (checked: each sweep's run of points), run here beside the
-    /// first stems.
-    Graph(&'a NativeRadar, &'a crate::features::radar::RadarGraph, Vec<(usize, usize)>),
+    /// The module on this graph, run here beside the first stems (the graph checked there too).
+    Graph(&'a NativeRadar, &'a crate::features::radar::RadarGraph),
 }
 
 /// The dense network's outputs, channels-last.
@@ -317,9 +316,9 @@ impl NativeDense {
     /// computation.
     pub fn forward_bev_marked(&self, inputs: &BevInputs, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
         // The radar module on the graph as the features stage left it (none when the inputs
-        // were built with radar off, or for another module's sweeps).
+        // were built with radar off).
         let radar = match &self.radar {
-            Some(module) if inputs.radar.sweeps() > 0 => module.point_runs(&inputs.radar).map_or(RadarIn::None, |runs| RadarIn::Graph(module, &inputs.radar, runs)),
+            Some(module) if inputs.radar.sweeps() > 0 => RadarIn::Graph(module, &inputs.radar),
             _ => RadarIn::None,
         };
         let (l, m) = (&inputs.lidar, &inputs.map);
@@ -370,7 +369,7 @@ impl NativeDense {
         let radar_hw = match &radar {
             RadarIn::None => None,
             RadarIn::Ready(a) => Some((a.h, a.w)),
-            RadarIn::Graph(_, graph, _) => Some(graph.grid),
+            RadarIn::Graph(_, graph) => Some(graph.grid),
         };
         let apart = r > 0 && radar_hw == Some((h1, w1)) && self.block1.b1.conv.takes_two_parts(w1);
         let mut x1 = pool.act(h1, w1, l1c + m1c + if apart { 0 } else { r }); // every channel written below
@@ -379,12 +378,23 @@ impl NativeDense {
             // The radar module beside the first two stems (neither reads the other's output):
             // each is split across the threads, and what one leaves idle (the radar bands'
             // uneven ends, the stems' row bands) the other's tasks fill.
-            RadarIn::Graph(module, graph, ref runs) => {
+            RadarIn::Graph(module, graph) => {
                 let stems = |x1: &mut Act| {
                     self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
                     self.map[0].forward_into(xm.view(), x1, l1c);
                 };
-                let (out, ()) = rayon::join(|| module.forward_checked(graph, runs, &mut |_, _| {}), || stems(&mut x1));
+                // The graph's check (each sweep's run of points, its pairs in cell order) is on
+                // the module's side too: a graph it cannot take (another module's sweeps; never
+                // one the features stage built for this model's config) gives the module's
+                // output on no points, with a warning, so that the network keeps its channels.
+                let module_side = || match module.point_runs(graph) {
+                    Some(runs) => module.forward_checked(graph, &runs, &mut |_, _| {}),
+                    None => {
+                        crate::log::warn(("radar_graph", 0), || format!("radar graph of {} sweeps over {:?} not this model's ({} sweeps) or out of order: the radar features of no points used", graph.sweeps(), graph.grid, module.sweeps()));
+                        module.forward_on_no_points(graph.grid)
+                    }
+                };
+                let (out, ()) = rayon::join(module_side, || stems(&mut x1));
                 mark("stems+radar_module", "overlapped");
                 Some((module, out))
             }

@@ -303,6 +303,24 @@ impl NativeRadar {
         out
     }
 
+    /// The module's output on a graph of this module's sweeps without any point over `grid`
+    /// (`[Hr, Wr, R]`, every cell the background).
+    pub(crate) fn forward_on_no_points(&self, grid: (usize, usize)) -> Act {
+        fn empty<T>(shape: Vec<usize>) -> crate::features::Tensor<T> {
+            crate::features::Tensor { shape, data: Vec::new() }
+        }
+        let graph = RadarGraph {
+            points: empty(vec![0, RADAR_POINT_DIM]),
+            point_sweep: empty(vec![0]),
+            index: empty(vec![0]),
+            features: empty(vec![0]),
+            pairs: vec![SweepPairs::default(); self.sweeps()],
+            grid,
+            cells_associated: 0,
+        };
+        self.forward_checked(&graph, &vec![(0, 0); self.sweeps()], &mut |_, _| {})
+    }
+
     /// Each sweep's points, a run of the graph's rows; `None` when the graph is not one
     /// [`Self::forward`] takes (its sweeps and widths not this module's, its pairs out of cell
     /// order, outside the grid, or with a point of another sweep).
@@ -420,6 +438,11 @@ mod tests {
             // survive into it.
             native.recycle(got);
         }
+        // The output on no points at all (the fallback of a graph the module cannot take):
+        // the background in every cell.
+        let none = native.forward_on_no_points((h, w));
+        assert_eq!((none.h, none.w, none.c), (h, w, 5));
+        assert!(none.data.chunks_exact(5).all(|px| px == native.background.as_slice()));
         // Not this module's sweeps, a slot without its seven features or its point, a cell
         // outside the grid, cells out of order, a point of another sweep: refused.
         let ok = || {
@@ -446,5 +469,54 @@ mod tests {
         let mut g = ok();
         g.pairs[2].point[0] = 1;
         assert!(native.forward(&g).is_none());
+    }
+
+    /// The graph as the features stage builds it (K = 1, the compact preset's radius of 5 cells,
+    /// random points over a 24 × 20 m grid and beyond it, three sweeps), at the shipped
+    /// network's widths: the module equals burn's on the same slots within 1e-5.
+    #[test]
+    fn radar_module_on_a_built_graph_equals_burns() {
+        use crate::config::Config;
+        use crate::motion::RadarSweepPoints;
+        let d = Device::flex();
+        let module = RadarFeaturesConfig::new(3).with_hidden(32).with_spatial_dim(16).with_output_dim(4).with_temporal_hidden(Some(32)).init(&d);
+        let native = NativeRadar::from_burn(&module).expect("chained layers");
+        let mut cfg = Config::compact();
+        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -10.0, 10.0);
+        let mut state = 5u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let sweeps: Vec<RadarSweepPoints> = [12, 30, 5]
+            .iter()
+            .map(|&n| {
+                let mut s = RadarSweepPoints::default();
+                for _ in 0..n {
+                    s.x.push(next() * 28.0 - 14.0);
+                    s.y.push(next() * 24.0 - 12.0);
+                    s.rcs.push(next() * 20.0 - 5.0);
+                    s.vx.push(next() * 20.0 - 10.0);
+                    s.vy.push(next() * 6.0 - 3.0);
+                    s.age_s.push(0.0);
+                }
+                s
+            })
+            .collect();
+        let graph = crate::features::radar::build_graph_in(&cfg, &sweeps, Vec::new(), Vec::new(), Vec::new(), false);
+        let (h, w) = graph.grid;
+        let slot_count: usize = graph.pairs.iter().map(|p| p.len()).sum();
+        assert!(slot_count > 500 && graph.pairs.iter().all(|p| !p.is_empty()), "{slot_count} slots");
+        let mut slots = RadarSlots::new(1, 3, h, w);
+        for (m, p) in graph.pairs.iter().enumerate() {
+            for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(7)) {
+                slots.push(0, m, cell as usize, f);
+            }
+        }
+        let got = native.forward(&graph).expect("this module's sweeps").to_chw();
+        let want = module.forward(&slots.into_batch(&d)).into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
+        let diff = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+        let scale = want.iter().map(|v| v.abs()).fold(0.0, f32::max);
+        assert!(diff <= 1e-5, "differs by {diff} (values up to {scale})");
     }
 }
