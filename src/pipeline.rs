@@ -134,6 +134,16 @@ struct Snapshot {
     t0: Instant,
 }
 
+/// Runs `f` on a thread of rayon's pool (at once when the caller is one). From any other thread
+/// (a C caller's) each of a run's parallel steps — a few dozen: the features' join, every
+/// layer's tiles — would be handed to the pool and waited for, the calling thread woken and put
+/// to sleep each time; from inside, they are the workers' own, and the caller sleeps once.
+/// Measured: the compact run's p50 −0.2 to −0.4 ms (`tools/examples/run_frames --compare-pool`,
+/// BENCHMARKS.md).
+fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
+}
+
 fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
     sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
@@ -437,7 +447,7 @@ impl Pipeline {
             return Err(Error::NoModel("this context was created without weights; pass a weights file to liranet_context_create".into()));
         };
         let (snap, ticket) = self.snapshot_recorded(t_ref, true);
-        let out = snap.and_then(|s| self.build(t_ref, s, false)).and_then(|inputs| self.infer(&model, t_ref, inputs));
+        let out = snap.and_then(|s| on_pool(|| self.build(t_ref, s, false).and_then(|inputs| self.infer(&model, t_ref, inputs))));
         if let Some((sink, seq)) = ticket {
             let msg;
             let outcome = match &out {
@@ -518,7 +528,8 @@ impl Pipeline {
     /// Builds the network inputs for reference time `t_ref` (µs).
     pub fn inputs(&self, t_ref: i64) -> Result<BevInputs> {
         let (snap, _) = self.snapshot_recorded(t_ref, false);
-        self.build(t_ref, snap?, true)
+        let snap = snap?;
+        on_pool(|| self.build(t_ref, snap, true))
     }
 
     /// Takes the buffers' snapshot for `t_ref`; while recording, under the ordering lock, with the

@@ -42,6 +42,10 @@ struct Args {
     /// The boxes' score threshold of both sides (default: each pipeline's own).
     #[arg(long)]
     score_threshold: Option<f64>,
+    /// Instead: the radar module alone on the radar-on side's graph, per step (`points`,
+    /// `bands`), on one thread and on all of rayon's, with the graph's slot count.
+    #[arg(long)]
+    module: bool,
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -82,6 +86,10 @@ fn main() {
     let sides = [side(&args.model, &scene, args.at, args.score_threshold), side(&args.radar_off_model, &scene, args.at, args.score_threshold)];
     assert_eq!(sides[0].t_ref, sides[1].t_ref, "both sides at the same frame");
     assert!(sides[0].inputs.radar.sweeps() > 0 && sides[1].inputs.radar.sweeps() == 0, "the first model takes radar, the second not");
+    if args.module {
+        module_alone(&sides[0], args.iters);
+        return;
+    }
     // One run of a side: (layer, op, ms) in order.
     let rois_seen = [std::cell::Cell::new(0usize), std::cell::Cell::new(0usize)];
     let run = |s: &Side| {
@@ -151,4 +159,45 @@ fn main() {
     println!("| median of the runs | | {t_on:.3} | {t_off:.3} | {:+.3} (ratio {:.3}) |", t_on - t_off, t_on / t_off);
     println!();
     println!("ROIs for the header: {} (on), {} (off)", rois_seen[0].get(), rois_seen[1].get());
+}
+
+/// The radar module alone on the side's graph: each step's median (and the whole), on one
+/// thread and on all of rayon's threads.
+fn module_alone(s: &Side, iters: usize) {
+    let module = s.net.radar().expect("the radar-on model has a radar module");
+    let graph = &s.inputs.radar;
+    let slots: usize = graph.pairs.iter().map(|p| p.len()).sum();
+    println!("radar module on {} points, {slots} slots ({} sweeps, grid {:?}), {iters} runs:", graph.point_sweep.data.len(), graph.sweeps(), graph.grid);
+    println!();
+    println!("| threads, caller | points ms | bands ms | whole ms |");
+    println!("| ---: | ---: | ---: | ---: |");
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a one-thread pool");
+    let all = rayon::current_num_threads();
+    // (threads, called from inside the pool): from this thread (outside rayon's pool, as a C
+    // caller's thread is) each parallel step is handed to the pool and waited for.
+    for (threads, inside) in [(1, true), (all, false), (all, true)] {
+        let time = || {
+            let mut v: [Vec<f64>; 3] = Default::default();
+            for i in 0..iters + 20 {
+                let mut marks = Vec::with_capacity(2);
+                let t0 = Instant::now();
+                let out = module.forward_marked(graph, &mut |_, _| marks.push(Instant::now())).expect("this module's graph");
+                let t1 = Instant::now();
+                module.recycle(out);
+                if i >= 20 && marks.len() == 2 {
+                    v[0].push((marks[0] - t0).as_secs_f64() * 1e3);
+                    v[1].push((marks[1] - marks[0]).as_secs_f64() * 1e3);
+                    v[2].push((t1 - t0).as_secs_f64() * 1e3);
+                }
+            }
+            v
+        };
+        let v = match (threads, inside) {
+            (1, _) => one.install(time),
+            (_, true) => rayon::scope(|_| time()),
+            _ => time(),
+        };
+        let place = if inside { "in the pool" } else { "outside the pool" };
+        println!("| {threads}, {place} | {:.3} | {:.3} | {:.3} |", median(&v[0]), median(&v[1]), median(&v[2]));
+    }
 }

@@ -33,6 +33,13 @@ struct Args {
     /// Radar disabled in the runtime config (for the radar-off model).
     #[arg(long)]
     no_radar: bool,
+    /// Call `run` from a thread of rayon's pool instead of from this one.
+    #[arg(long)]
+    in_pool: bool,
+    /// Alternate frame by frame between calling `run` from this thread and from one of rayon's
+    /// pool, and print both sides' p50 / p99.
+    #[arg(long, conflicts_with = "in_pool")]
+    compare_pool: bool,
 }
 
 fn fresh(scene: &Scene, cfg: &Config, weights: &Path) -> Pipeline {
@@ -74,14 +81,19 @@ fn main() {
         }
     };
     let mut rows: Vec<[f64; 10]> = Vec::new();
+    let mut sides: [Vec<f64>; 2] = Default::default();
     for i in 0..a.frames + 20 {
         let t = next(&mut p);
         let t0 = Instant::now();
-        let out = p.run(t).expect("run");
+        let inside = a.in_pool || (a.compare_pool && i % 2 == 1);
+        let out = if inside { rayon::scope(|_| p.run(t)) } else { p.run(t) }.expect("run");
         let dt = t0.elapsed().as_secs_f64() * 1e3;
         let (tm, st) = (out.timings, out.info.timings);
         if i == 20 {
             eprintln!("lidar points in the grid per slot {:?}, radar points per sweep {:?}, (sweep, cell) pairs associated {}", out.info.lidar_points_in_grid, out.info.radar_points_per_sweep, out.info.radar_cells_associated);
+        }
+        if i >= 20 && a.compare_pool {
+            sides[inside as usize].push(dt);
         }
         if i >= 20 {
             rows.push([dt, tm.buffering_ms, st.motion_ms, st.features_ms, tm.network_ms, tm.decode_ms, out.detections.len() as f64, st.lidar_ms, st.radar_graph_ms, st.map_ms]);
@@ -103,4 +115,9 @@ fn main() {
         col(5, 0.5),
         col(6, 0.5)
     );
+    if a.compare_pool {
+        for (name, v) in ["from this thread", "from rayon's pool"].iter().zip(sides) {
+            println!("run called {name}: p50 {:.2} ms, p99 {:.2} ms ({} runs)", median(v.clone(), 0.5), median(v.clone(), 0.99), v.len());
+        }
+    }
 }

@@ -524,8 +524,14 @@ impl ConvLayer {
     /// True when [`Self::forward_into_cat`] takes an input `w` pixels wide (the 3×3 convolutions
     /// through a slab).
     pub fn takes_two_parts(&self, w: usize) -> bool {
-        let (_, ow) = self.out_hw(1, w);
-        self.k == 3 && self.pad == 1 && (self.stride == 1 || self.stride == 2) && ow >= 4
+        self.slab_stride(self.out_hw(1, w).1).is_some()
+    }
+
+    /// The stride (1 or 2) of a convolution that runs through a padded slab instead of im2col
+    /// (3×3, padding 1, at least four output columns: `ow`), `None` for the others. The one
+    /// predicate of [`Self::forward_tiles`]' slab paths and of [`Self::takes_two_parts`].
+    fn slab_stride(&self, ow: usize) -> Option<usize> {
+        (self.k == 3 && self.pad == 1 && (self.stride == 1 || self.stride == 2) && ow >= 4).then_some(self.stride)
     }
 
     /// [`Self::forward_into`] of the concatenation `[x | extra]` (two activations of one size,
@@ -591,7 +597,7 @@ impl ConvLayer {
         let by_threads = if parallel { oh.div_ceil(4 * threads).max(1) } else { oh };
         let epilogue = Epilogue::Bias { relu };
         let kk = self.k * self.k * self.cin;
-        if self.k == 3 && self.stride == 1 && self.pad == 1 && ow >= 4 {
+        if self.slab_stride(ow) == Some(1) {
             // The 3×3, stride 1, padding 1 convolution without im2col. Each tile of output rows
             // copies its input rows, zero-padded by one pixel on every side, into a dense slab
             // `[R + 2, w + 2, cin]`; in that slab the three taps of kernel row `ky` for output
@@ -624,7 +630,7 @@ impl ConvLayer {
             });
             return;
         }
-        if self.k == 3 && self.stride == 2 && self.pad == 1 && ow >= 4 {
+        if self.slab_stride(ow) == Some(2) {
             // The 3×3, stride 2, padding 1 convolution without im2col, as the stride-1 one above.
             // Output pixel `(i, x)` of a tile reads, for kernel row `ky`, the `3·cin` contiguous
             // floats at padded column `2x` of padded input row `2i + ky` (tile-relative). The
