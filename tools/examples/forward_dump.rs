@@ -180,6 +180,9 @@ fn main() {
             (det, feats, v)
         }
     };
+    // Each forward from a thread of rayon's pool, as `Pipeline::run` calls it (the hand-over to
+    // the pool and the wait for it, once a forward, are in the time).
+    let forward = || rayon::scope(|_| forward());
     for _ in 0..args.warmup {
         std::hint::black_box(forward());
     }
