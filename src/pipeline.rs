@@ -138,8 +138,9 @@ struct Snapshot {
 /// (a C caller's) each of a run's parallel steps — a few dozen: the features' join, every
 /// layer's tiles — would be handed to the pool and waited for, the calling thread woken and put
 /// to sleep each time; from inside, they are the workers' own, and the caller sleeps once.
-/// Measured: the compact run's p50 −0.2 to −0.4 ms (`tools/examples/run_frames --compare-pool`,
-/// BENCHMARKS.md).
+/// Measured on the compact preset: p50 −0.2 to −0.4 ms frame by frame in one process
+/// (`tools/examples/run_frames --compare-pool`), −1.3 to −1.7 ms by turns against the build
+/// before it (BENCHMARKS.md, "The run from rayon's pool").
 fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     rayon::scope(|_| f())
 }
