@@ -20,6 +20,7 @@ use crate::geometry::{Pose, pose_from_col_major};
 use crate::motion::{self, RadarSweepPoints};
 use crate::sensors::{LidarSweep, MapDtype, MapLayout, MapRaster, PointLayout, RadarFrame};
 use crate::decode::{DecodeConfig, Detection, decode_boxes, decode_trajectories};
+use crate::model::native::{Act, NativeRadar};
 use crate::model::network::{LiRaNet, LiRaNetConfig};
 use crate::model::roi::{GridExtent, Roi};
 use crate::recording::{Header, Recorder, Record, Sink, encode_result};
@@ -448,7 +449,10 @@ impl Pipeline {
             return Err(Error::NoModel("this context was created without weights; pass a weights file to liranet_context_create".into()));
         };
         let (snap, ticket) = self.snapshot_recorded(t_ref, true);
-        let out = snap.and_then(|s| on_pool(|| self.build(t_ref, s, false).and_then(|inputs| self.infer(&model, t_ref, inputs))));
+        // The native engine's radar module runs in the features step, on the graph as soon as
+        // it is built (`build`).
+        let module = model.native.as_ref().and_then(|n| n.radar());
+        let out = snap.and_then(|s| on_pool(|| self.build(t_ref, s, false, module).and_then(|(inputs, radar)| self.infer(&model, t_ref, inputs, radar))));
         if let Some((sink, seq)) = ticket {
             let msg;
             let outcome = match &out {
@@ -464,7 +468,7 @@ impl Pipeline {
     }
 
     /// Network and decoding on built inputs.
-    fn infer(&self, model: &Model, t_ref: i64, inputs: BevInputs) -> Result<RunOutput> {
+    fn infer(&self, model: &Model, t_ref: i64, inputs: BevInputs, radar: Option<Act>) -> Result<RunOutput> {
         let t0 = Instant::now();
         let cfg = &self.cfg;
         let res = 2.0 * cfg.lidar.resolution_m;
@@ -473,9 +477,16 @@ impl Pipeline {
         let rois_of = |boxes: &[(crate::decode::BevBox, f64)]| -> Vec<Roi> { boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect() };
         let (boxes, wp, logits) = match &model.native {
             Some(native) => {
-                // The radar module, the dense layers and the trajectory header native,
-                // channels-last.
-                let out = native.forward_bev(&inputs);
+                // The dense layers and the trajectory header native, channels-last, on the
+                // radar module's output of the features step (or the module here, beside the
+                // first stems, when that did not run it).
+                let out = match &radar {
+                    Some(r) => native.forward_bev_with(&inputs, Some(r)),
+                    None => native.forward_bev(&inputs),
+                };
+                if let (Some(m), Some(r)) = (native.radar(), radar) {
+                    m.recycle(r);
+                }
                 let (h, w) = (out.det.h, out.det.w);
                 let boxes = decode_boxes(&out.det.to_chw(), h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
                 let traj = native.header().forward(&out.features, extent_of(h, w), &rois_of(&boxes));
@@ -530,7 +541,7 @@ impl Pipeline {
     pub fn inputs(&self, t_ref: i64) -> Result<BevInputs> {
         let (snap, _) = self.snapshot_recorded(t_ref, false);
         let snap = snap?;
-        on_pool(|| self.build(t_ref, snap, true))
+        on_pool(|| self.build(t_ref, snap, true, None).map(|(inputs, _)| inputs))
     }
 
     /// Takes the buffers' snapshot for `t_ref`; while recording, under the ordering lock, with the
@@ -594,10 +605,12 @@ impl Pipeline {
         Ok(Snapshot { poses, reference, slots, ref_sweep, radar_frames, radars_known, map, t0 })
     }
 
-    /// Motion compensation and features from a snapshot.
     /// Motion compensation and features on a snapshot; the radar graph's dense tensors only
-    /// when `dense_radar` (the network reads its sparse pairs).
-    fn build(&self, t_ref: i64, s: Snapshot, dense_radar: bool) -> Result<BevInputs> {
+    /// when `dense_radar` (the network reads its sparse pairs). With `radar_module` (the native
+    /// engine's), also the module's output on the graph, computed in the radar branch right
+    /// after the map: where the features step has a thread to spare (the lidar voxelisation is
+    /// the longer branch), not beside the network's first stems, which fill both threads.
+    fn build(&self, t_ref: i64, s: Snapshot, dense_radar: bool, radar_module: Option<&NativeRadar>) -> Result<(BevInputs, Option<Act>)> {
         let cfg = &self.cfg;
         let Snapshot { poses, reference, slots, ref_sweep, radar_frames, radars_known, map, t0 } = s;
         let m = radar_frames.len();
@@ -669,10 +682,13 @@ impl Pipeline {
                     Some(mp) => map::resample_in(cfg, mp, &reference, map_buf),
                     None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, map_buf),
                 };
-                Ok((radar_sweeps, radar_motion_ms, (g, tg), (mt, since(t))))
+                let map_ms = since(t);
+                let t = Instant::now();
+                let radar_features = radar_module.filter(|_| g.sweeps() > 0).map(|m| m.forward_graph(&g));
+                Ok((radar_sweeps, radar_motion_ms, (g, tg), (mt, map_ms), (radar_features, since(t))))
             },
         );
-        let (radar_sweeps, radar_motion_ms, (graph, radar_graph_ms), (map_t, map_ms)) = radar_and_map?;
+        let (radar_sweeps, radar_motion_ms, (graph, radar_graph_ms), (map_t, map_ms), (radar_features, radar_module_ms)) = radar_and_map?;
         let t3 = Instant::now();
         // --- what was missing ---------------------------------------------------------------
         let stale_us = us(cfg.radar.stale_after_s);
@@ -720,7 +736,7 @@ impl Pipeline {
         }
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         let cells_associated = graph.cells_associated;
-        Ok(BevInputs {
+        Ok((BevInputs {
             lidar: occ,
             radar: graph,
             map: map_t,
@@ -738,8 +754,8 @@ impl Pipeline {
                 radars,
                 pose_extrapolated_us,
                 degraded: flags,
-                timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2) + radar_motion_ms, features_ms: (ms(t2, t3) - radar_motion_ms).max(0.0), lidar_ms, radar_graph_ms, map_ms },
+                timings: StageTimings { buffering_ms: ms(t0, t1), motion_ms: ms(t1, t2) + radar_motion_ms, features_ms: (ms(t2, t3) - radar_motion_ms).max(0.0), lidar_ms, radar_graph_ms, map_ms, radar_module_ms },
             },
-        })
+        }, radar_features))
     }
 }

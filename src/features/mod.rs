@@ -30,6 +30,10 @@ pub struct StageTimings {
     pub radar_graph_ms: f64,
     /// Of the features step: the map resampling.
     pub map_ms: f64,
+    /// Of the features step, in a run on the native engine: the network's radar feature module
+    /// on the graph, run in the radar branch after the map (the lidar voxelisation is the longer
+    /// branch); 0 otherwise.
+    pub radar_module_ms: f64,
 }
 
 /// Bits of [`InputsInfo::degraded`]: what was missing from a set of inputs (0: nothing).

@@ -8,6 +8,9 @@
 //! the detection map read back, the decoded boxes and the trajectory header on their ROIs, as the run's network stage. Printed: per (layer, op) each side's
 //! median, the difference, and the sums; the ops only one side has count for that side alone.
 //!
+//! (A run on the native engine computes the module in the features step instead, beside the
+//! lidar voxelisation; here it runs beside the first stems, as `forward_bev_marked` does.)
+//!
 //! Run: `target/release/examples/radar_share --iters 400`.
 
 use std::collections::BTreeMap;

@@ -325,6 +325,15 @@ impl NativeDense {
         self.forward_from(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar, mark)
     }
 
+    /// [`Self::forward_bev`] with the radar module's output on the inputs' graph computed by
+    /// the caller (`radar`: [`NativeRadar::forward_graph`]'s, as `Pipeline::run` computes it in
+    /// the features step; `None` without radar).
+    pub fn forward_bev_with(&self, inputs: &BevInputs, radar: Option<&Act>) -> DenseOutput {
+        let (l, m) = (&inputs.lidar, &inputs.map);
+        let radar = radar.filter(|_| self.radar.is_some()).map_or(RadarIn::None, RadarIn::Ready);
+        self.forward_from(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar, &mut |_, _| {})
+    }
+
     /// Gives a forward's outputs back for the next forward to reuse (optional: without it the
     /// next forward allocates two buffers afresh).
     pub fn recycle(&self, out: DenseOutput) {
@@ -383,18 +392,8 @@ impl NativeDense {
                     self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
                     self.map[0].forward_into(xm.view(), x1, l1c);
                 };
-                // The graph's check (each sweep's run of points, its pairs in cell order) is on
-                // the module's side too: a graph it cannot take (another module's sweeps; never
-                // one the features stage built for this model's config) gives the module's
-                // output on no points, with a warning, so that the network keeps its channels.
-                let module_side = || match module.point_runs(graph) {
-                    Some(runs) => module.forward_checked(graph, &runs, &mut |_, _| {}),
-                    None => {
-                        crate::log::warn(("radar_graph", 0), || format!("radar graph of {} sweeps over {:?} not this model's ({} sweeps) or out of order: the radar features of no points used", graph.sweeps(), graph.grid, module.sweeps()));
-                        module.forward_on_no_points(graph.grid)
-                    }
-                };
-                let (out, ()) = rayon::join(module_side, || stems(&mut x1));
+                // (The graph's check is on the module's side too: `forward_graph`.)
+                let (out, ()) = rayon::join(|| module.forward_graph(graph), || stems(&mut x1));
                 mark("stems+radar_module", "overlapped");
                 Some((module, out))
             }

@@ -303,6 +303,20 @@ impl NativeRadar {
         out
     }
 
+    /// The module on a graph as the features stage builds it: [`Self::forward`]; a graph it
+    /// cannot take (another module's sweeps, pairs out of cell order: never one the features
+    /// stage built for this model's config) gives the module's output on no points, with a
+    /// warning, so that the network keeps its channels.
+    pub fn forward_graph(&self, graph: &RadarGraph) -> Act {
+        match self.point_runs(graph) {
+            Some(runs) => self.forward_checked(graph, &runs, &mut |_, _| {}),
+            None => {
+                crate::log::warn(("radar_graph", 0), || format!("radar graph of {} sweeps over {:?} not this model's ({} sweeps) or out of order: the radar features of no points used", graph.sweeps(), graph.grid, self.sweeps()));
+                self.forward_on_no_points(graph.grid)
+            }
+        }
+    }
+
     /// The module's output on a graph of this module's sweeps without any point over `grid`
     /// (`[Hr, Wr, R]`, every cell the background).
     pub(crate) fn forward_on_no_points(&self, grid: (usize, usize)) -> Act {
