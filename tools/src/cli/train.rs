@@ -89,6 +89,10 @@ pub struct Args {
     /// the motion evidence rather than which side of the ego a vehicle is on.
     #[arg(long, default_value_t = 0.5)]
     mirror_share: f64,
+    /// Share of training samples whose map raster is zeroed, as a run without a map sees it,
+    /// so that forecasts do not depend on the map to read motion (0: none).
+    #[arg(long, default_value_t = 0.0)]
+    map_dropout: f64,
     /// Weight λ of the trajectory loss in L = L_det + λ L_traj (the paper leaves it open).
     #[arg(long, default_value_t = 0.5)]
     lambda: f32,
@@ -105,7 +109,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, lambda, out, nuscenes, ns } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, map_dropout, lambda, out, nuscenes, ns } = args;
     let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
@@ -131,8 +135,8 @@ pub fn run(args: Args) {
     }
     let trajectory = trajectory.into_lib();
     let modes = modes.unwrap_or(if trajectory == TrajectoryFormulation::Single { 1 } else { 16 });
-    if !(0.0..=1.0).contains(&beta) || !(b_gt > 0.0) || !(0.0..=1.0).contains(&flip_share) || !(0.0..=1.0).contains(&mirror_share) || !(lambda.is_finite() && lambda > 0.0) {
-        fail("--beta, --flip-share and --mirror-share must lie in [0, 1] and --b-gt and --lambda be > 0");
+    if !(0.0..=1.0).contains(&beta) || !(b_gt > 0.0) || !(0.0..=1.0).contains(&flip_share) || !(0.0..=1.0).contains(&mirror_share) || !(0.0..=1.0).contains(&map_dropout) || !(lambda.is_finite() && lambda > 0.0) {
+        fail("--beta, --flip-share, --mirror-share and --map-dropout must lie in [0, 1] and --b-gt and --lambda be > 0");
     }
     use liranet_tools::train::trainer::{RoiJitter, TrainSettings, TrajLoss};
     let settings = TrainSettings {
@@ -143,6 +147,7 @@ pub fn run(args: Args) {
             TrajLossArg::Kl => TrajLoss::Kl { b_gt },
         },
         roi_jitter: (!teacher_forcing).then_some(RoiJitter { flip_share, ..RoiJitter::DEFAULT }),
+        map_dropout,
         ..TrainSettings::default()
     };
     let network = if legacy_shape { liranet_tools::train::run::NetworkShape::legacy() } else { Default::default() };

@@ -142,6 +142,8 @@ pub struct GlobalBatch {
     pub picks: Vec<usize>,
     /// Whether each pick is mirrored.
     pub mirror: Vec<bool>,
+    /// Whether each pick's map raster is zeroed ([`TrainSettings::map_dropout`]).
+    pub no_map: Vec<bool>,
     /// Targets of each pick (mirrored where it is).
     pub targets: Vec<FrameTargets>,
     /// The training ROI of every target, in batch order (batch index = position in `picks`).
@@ -154,6 +156,8 @@ pub struct GlobalBatch {
 /// older recipes see the same batches).
 const PICK_STREAM: u64 = 0x7EA1_0000;
 const JITTER_STREAM: u64 = 0x5017_0000;
+/// The map-dropout draws' own generator (added later: the two above are not touched by it).
+const MAP_STREAM: u64 = 0x3A90_0000;
 
 /// The global batch of `step`: `batch` samples of `store` from a generator keyed by
 /// (`seed`, step), their mirror flags and then their training ROIs from a second one.
@@ -173,7 +177,9 @@ pub fn global_batch(store: &[CompactSample], grid: &DetGrid, batch: usize, seed:
         .collect();
     let placed = training_rois(&targets, settings.roi_jitter.as_ref(), &mut jitter);
     let norm = positives(&targets).max(1) as f32;
-    GlobalBatch { picks, mirror, targets, placed, norm }
+    let mut maps = Rng::new(seed, MAP_STREAM + step as u64);
+    let no_map = picks.iter().map(|_| settings.map_dropout > 0.0 && maps.chance(settings.map_dropout)).collect();
+    GlobalBatch { picks, mirror, no_map, targets, placed, norm }
 }
 
 impl GlobalBatch {
@@ -183,7 +189,7 @@ impl GlobalBatch {
         let before: usize = self.targets[..range.start].iter().map(|t| t.objects.len()).sum();
         let count: usize = self.targets[range.clone()].iter().map(|t| t.objects.len()).sum();
         let placed = self.placed[before..before + count].iter().map(|(roi, f)| (Roi { batch: roi.batch - range.start, ..*roi }, f.clone())).collect();
-        GlobalBatch { picks: self.picks[range.clone()].to_vec(), mirror: self.mirror[range.clone()].to_vec(), targets: self.targets[range].to_vec(), placed, norm: self.norm }
+        GlobalBatch { picks: self.picks[range.clone()].to_vec(), mirror: self.mirror[range.clone()].to_vec(), no_map: self.no_map[range.clone()].to_vec(), targets: self.targets[range].to_vec(), placed, norm: self.norm }
     }
 }
 
@@ -262,7 +268,7 @@ pub fn train_data_parallel(net: LiRaNet, store: Arc<Vec<CompactSample>>, devices
                         let current = net.take().expect("a worker keeps its network between steps");
                         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                             let samples: Vec<&CompactSample> = batch.picks.iter().map(|&i| &store[i]).collect();
-                            let inputs = super::store::expand_mirrored(&samples, &batch.mirror, &device);
+                            let inputs = super::store::expand_batch(&samples, &batch.mirror, &batch.no_map, &device);
                             step_placed(current, &mut optim, &cfg, inputs, &batch.targets, batch.placed, batch.norm, &settings, lr, &device)
                         }));
                         match result {
@@ -381,6 +387,31 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 
+    /// Map dropout draws from a generator of its own: with it at 0, 0.5 or 1 a step's picks,
+    /// mirror flags, targets and ROIs are the same; at 0 no map is dropped, at 1 every one, at
+    /// 0.5 about half (over 100 steps of 4), and the same (seed, step) gives the same flags.
+    #[test]
+    fn map_dropout_changes_no_other_draw_of_a_step() {
+        let cfg = tiny();
+        let store = store_for(&cfg);
+        let grid = det_grid(&cfg);
+        let with = |p: f64| TrainSettings { map_dropout: p, ..TrainSettings::default() };
+        let mut dropped = 0;
+        for step in 0..100 {
+            let [none, half, all] = [0.0, 0.5, 1.0].map(|p| global_batch(&store, &grid, 4, 7, step, 0.5, &with(p)));
+            for g in [&half, &all] {
+                assert_eq!((&g.picks, &g.mirror, &g.targets, g.norm), (&none.picks, &none.mirror, &none.targets, none.norm), "step {step}");
+                assert_eq!(format!("{:?}", g.placed), format!("{:?}", none.placed), "step {step}");
+            }
+            assert!(none.no_map.iter().all(|&d| !d) && all.no_map.iter().all(|&d| d));
+            assert_eq!(global_batch(&store, &grid, 4, 7, step, 0.5, &with(0.5)).no_map, half.no_map);
+            dropped += half.no_map.iter().filter(|&&d| d).count();
+            // A shard keeps its samples' flags.
+            assert_eq!(half.shard(1..3).no_map, half.no_map[1..3]);
+        }
+        assert!((160..=240).contains(&dropped), "{dropped} of 400 maps dropped at 0.5");
+    }
+
     fn store_for(cfg: &RuntimeConfig) -> Vec<CompactSample> {
         use crate::sim::dataset::samples;
         use crate::sim::scene::{Scene, SceneConfig};
@@ -438,7 +469,7 @@ mod tests {
             let g = global_batch(&store, &grid, 4, 7, step, 0.5, &settings);
             assert!(g.norm >= 2.0, "the batch holds targets");
             let samples: Vec<&CompactSample> = g.picks.iter().map(|&i| &store[i]).collect();
-            let inputs = super::super::store::expand_mirrored(&samples, &g.mirror, &device);
+            let inputs = super::super::store::expand_batch(&samples, &g.mirror, &g.no_map, &device);
             let (n, full_parts) = step_placed(full, &mut opt_full, &cfg, inputs, &g.targets, g.placed.clone(), g.norm, &settings, settings.lr, &device);
             full = n;
             // Two shards on the same replica's parameters; gradients summed by hand.
@@ -447,7 +478,7 @@ mod tests {
             for r in shard_ranges(4, 2) {
                 let s = g.shard(r);
                 let samples: Vec<&CompactSample> = s.picks.iter().map(|&i| &store[i]).collect();
-                let inputs = super::super::store::expand_mirrored(&samples, &s.mirror, &device);
+                let inputs = super::super::store::expand_batch(&samples, &s.mirror, &s.no_map, &device);
                 let (l, p) = super::super::trainer::loss_placed(&sharded, &cfg, inputs, &s.targets, s.placed, s.norm, &settings, &device);
                 parts.push(p);
                 let grads = GradientsParams::from_grads(l.backward(), &sharded);
@@ -502,7 +533,7 @@ mod tests {
         for step in 0..k {
             let g = global_batch(&store, &grid, 4, 7, step, 0.5, &settings);
             let samples: Vec<&CompactSample> = g.picks.iter().map(|&i| &store[i]).collect();
-            let inputs = super::super::store::expand_mirrored(&samples, &g.mirror, &one);
+            let inputs = super::super::store::expand_batch(&samples, &g.mirror, &g.no_map, &one);
             single = step_placed(single, &mut optim, &cfg, inputs, &g.targets, g.placed, g.norm, &settings, settings.lr, &one).0;
         }
         let run = Run { cfg: &cfg, settings, grid, batch: 4, seed: 7, mirror_share: 0.5, steps: 0..k, lr_at: &|_| 1e-3, checkpoint_at: &|_| false };

@@ -16,7 +16,7 @@ use liranet::model::weights;
 use liranet::model::network::LiRaNet;
 
 use super::distributed::global_batch;
-use super::store::{CompactSample, expand_mirrored};
+use super::store::{CompactSample, expand_batch};
 use super::targets::frame_targets;
 use super::trainer::{LossParts, TrainSettings, det_grid, optimizer, step_placed};
 use crate::sim::dataset::samples;
@@ -317,7 +317,7 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
         while state.step < recipe.steps {
             let g = global_batch(&data, &grid, recipe.batch, recipe.seed, state.step, recipe.mirror_share, &settings);
             let pick: Vec<&CompactSample> = g.picks.iter().map(|&i| &data[i]).collect();
-            let inputs = expand_mirrored(&pick, &g.mirror, &device);
+            let inputs = expand_batch(&pick, &g.mirror, &g.no_map, &device);
             let lr = lr_at(recipe.lr, state.step, recipe.steps);
             let (n, parts) = step_placed(net, &mut optim, cfg, inputs, &g.targets, g.placed, g.norm, &settings, lr, &device);
             net = n;

@@ -78,6 +78,13 @@ pub fn expand(samples: &[&CompactSample], device: &Device) -> ModelInputs {
 /// traffic becomes left-hand traffic, so a place prior (left of the ego = oncoming) cannot
 /// replace the motion evidence; pair it with [`mirror_targets`].
 pub fn expand_mirrored(samples: &[&CompactSample], mirror: &[bool], device: &Device) -> ModelInputs {
+    expand_batch(samples, mirror, &vec![false; samples.len()], device)
+}
+
+/// As [`expand_mirrored`], with the map raster of the samples flagged in `no_map` left at zero
+/// (what the runtime feeds the network without a map): the training side of
+/// [`super::trainer::TrainSettings::map_dropout`].
+pub fn expand_batch(samples: &[&CompactSample], mirror: &[bool], no_map: &[bool], device: &Device) -> ModelInputs {
     let b = samples.len();
     let [lc, lh, lw] = samples[0].lidar_shape;
     let mut lidar = vec![0f32; b * lc * lh * lw];
@@ -90,7 +97,7 @@ pub fn expand_mirrored(samples: &[&CompactSample], mirror: &[bool], device: &Dev
     }
     let [mc, mh, mw] = samples[0].map_shape;
     let mut map = vec![0f32; b * mc * mh * mw];
-    for (k, s) in samples.iter().enumerate() {
+    for (k, s) in samples.iter().enumerate().filter(|&(k, _)| !no_map[k]) {
         for (i, &q) in s.map_q.iter().enumerate() {
             let j = if mirror[k] { mirror_index(i, mh, mw) } else { i };
             map[k * mc * mh * mw + j] = q as f32 / 255.0;
@@ -253,5 +260,27 @@ mod tests {
                 assert!((col(&fp, k) - sign * col(&fm, k)).abs() < 1e-3 * (1.0 + col(&fp, k).abs()), "feature {k}");
             }
         }
+    }
+
+    /// Map dropout: the flagged sample's map is all zeros, the other sample's map and every
+    /// sample's lidar and radar are what `expand_mirrored` gives (a mirrored one included).
+    #[test]
+    fn a_dropped_map_is_zero_and_nothing_else_changes() {
+        let scene = Scene::simulate(&SceneConfig::new(6, 1.5));
+        let cfg = liranet::Config::compact();
+        let data = samples(&scene, &cfg, 0.5, 4).unwrap();
+        let d = Device::flex();
+        let (a, b) = (CompactSample::new(&data[0]), CompactSample::new(&data[1]));
+        let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
+        let want = expand_mirrored(&[&a, &b], &[false, true], &d);
+        let got = expand_batch(&[&a, &b], &[false, true], &[true, false], &d);
+        let (wm, gm) = (v(want.map), v(got.map));
+        let half = wm.len() / 2;
+        assert!(wm[..half].iter().any(|&x| x > 0.0), "the scene has a map");
+        assert!(gm[..half].iter().all(|&x| x == 0.0), "the dropped sample's map is zero");
+        assert_eq!(gm[half..], wm[half..], "the other sample's map is untouched");
+        assert_eq!(v(got.lidar), v(want.lidar));
+        let feats = |r: Option<liranet::model::input::RadarBatch>| r.unwrap().sweeps.into_iter().flatten().flat_map(|s| s.features.into_data().try_to_vec::<f32>().unwrap()).collect::<Vec<f32>>();
+        assert_eq!(feats(got.radar), feats(want.radar));
     }
 }

@@ -69,18 +69,24 @@ pub struct TrainSettings {
     pub roi_jitter: Option<RoiJitter>,
     /// Learning rate.
     pub lr: f64,
+    /// Share of training samples whose map raster is zeroed, as a run without a map gets it
+    /// (the runtime's `NO_MAP` case), so that forecasts do not need the map to read motion
+    /// (absent in older recipes: none). Drawn per sample from a stream of its own
+    /// ([`super::distributed::global_batch`]): the other draws of a step do not change with it.
+    #[serde(default)]
+    pub map_dropout: f64,
 }
 
 impl TrainSettings {
     /// The first recipes' settings (KL with b_gt 0.2 m, ROIs at the true boxes).
     pub fn legacy() -> Self {
-        TrainSettings { alpha: 1.0, lambda: 0.5, traj_loss: TrajLoss::Kl { b_gt: 0.2 }, roi_jitter: None, lr: 4e-4 }
+        TrainSettings { alpha: 1.0, lambda: 0.5, traj_loss: TrajLoss::Kl { b_gt: 0.2 }, roi_jitter: None, lr: 4e-4, map_dropout: 0.0 }
     }
 }
 
 impl Default for TrainSettings {
     fn default() -> Self {
-        TrainSettings { alpha: 1.0, lambda: 0.5, traj_loss: TrajLoss::BetaNll { beta: 0.5 }, roi_jitter: Some(RoiJitter::DEFAULT), lr: 4e-4 }
+        TrainSettings { alpha: 1.0, lambda: 0.5, traj_loss: TrajLoss::BetaNll { beta: 0.5 }, roi_jitter: Some(RoiJitter::DEFAULT), lr: 4e-4, map_dropout: 0.0 }
     }
 }
 
