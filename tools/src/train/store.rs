@@ -166,12 +166,15 @@ mod tests {
     use crate::sim::dataset::samples;
     use crate::sim::scene::{Scene, SceneConfig};
 
+    /// The samples of a short simulated scene (compact preset, every 4th frame) and the device.
+    fn scene_samples() -> (Vec<Sample>, Device) {
+        let scene = Scene::simulate(&SceneConfig::new(6, 1.5));
+        (samples(&scene, &liranet::Config::compact(), 0.5, 4).unwrap(), Device::flex())
+    }
+
     #[test]
     fn compact_samples_expand_to_the_runtime_batch() {
-        let scene = Scene::simulate(&SceneConfig::new(6, 1.5));
-        let cfg = liranet::Config::compact();
-        let data = samples(&scene, &cfg, 0.5, 4).unwrap();
-        let d = Device::flex();
+        let (data, d) = scene_samples();
         let s = &data[0];
         let c = CompactSample::new(s);
         assert!(c.bytes() < 2_000_000, "{} bytes", c.bytes());
@@ -229,10 +232,7 @@ mod tests {
 
     #[test]
     fn mirrored_inputs_reverse_rows_and_negate_lateral_radar_features() {
-        let scene = Scene::simulate(&SceneConfig::new(6, 1.5));
-        let cfg = liranet::Config::compact();
-        let data = samples(&scene, &cfg, 0.5, 4).unwrap();
-        let d = Device::flex();
+        let (data, d) = scene_samples();
         let c = CompactSample::new(&data[0]);
         let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
         let plain = expand(&[&c], &d);
@@ -266,10 +266,7 @@ mod tests {
     /// sample's lidar and radar are what `expand_mirrored` gives (a mirrored one included).
     #[test]
     fn a_dropped_map_is_zero_and_nothing_else_changes() {
-        let scene = Scene::simulate(&SceneConfig::new(6, 1.5));
-        let cfg = liranet::Config::compact();
-        let data = samples(&scene, &cfg, 0.5, 4).unwrap();
-        let d = Device::flex();
+        let (data, d) = scene_samples();
         let (a, b) = (CompactSample::new(&data[0]), CompactSample::new(&data[1]));
         let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
         let want = expand_mirrored(&[&a, &b], &[false, true], &d);
