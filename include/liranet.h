@@ -475,9 +475,10 @@ typedef struct liranet_waypoint {
 typedef struct liranet_timings {
   // Buffer snapshots and sweep selection.
   double buffering_ms;
-  // Motion compensation and BEV features.
+  // Motion compensation and BEV features (on the default CPU engine also the network's radar
+  // feature module, which runs there on the radar graph as soon as it is built).
   double features_ms;
-  // Network forward.
+  // Network forward (the dense layers and the trajectory header).
   double network_ms;
   // Decoding and NMS.
   double decode_ms;

@@ -52,7 +52,8 @@ pub struct Model {
 pub struct RunTimings {
     /// Buffer snapshots and sweep selection.
     pub buffering_ms: f64,
-    /// Motion compensation and BEV features.
+    /// Motion compensation and BEV features (on the native engine also the network's radar
+    /// feature module: `StageTimings::radar_module_ms`).
     pub features_ms: f64,
     /// Network forward (dense part and trajectory header).
     pub network_ms: f64,

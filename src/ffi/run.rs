@@ -62,9 +62,10 @@ pub struct liranet_waypoint {
 pub struct liranet_timings {
     /// Buffer snapshots and sweep selection.
     pub buffering_ms: f64,
-    /// Motion compensation and BEV features.
+    /// Motion compensation and BEV features (on the default CPU engine also the network's radar
+    /// feature module, which runs there on the radar graph as soon as it is built).
     pub features_ms: f64,
-    /// Network forward.
+    /// Network forward (the dense layers and the trajectory header).
     pub network_ms: f64,
     /// Decoding and NMS.
     pub decode_ms: f64,
