@@ -609,8 +609,8 @@ impl Pipeline {
     /// Motion compensation and features on a snapshot; the radar graph's dense tensors only
     /// when `dense_radar` (the network reads its sparse pairs). With `radar_module` (the native
     /// engine's), also the module's output on the graph, computed in the radar branch right
-    /// after the map: where the features step has a thread to spare (the lidar voxelisation is
-    /// the longer branch), not beside the network's first stems, which fill both threads.
+    /// after the map, its bands sharing the two threads with the voxelisation's and the map's
+    /// tasks (beside the network's first stems it added ~0.3 ms to their 0.73).
     fn build(&self, t_ref: i64, s: Snapshot, dense_radar: bool, radar_module: Option<&NativeRadar>) -> Result<(BevInputs, Option<Act>)> {
         let cfg = &self.cfg;
         let Snapshot { poses, reference, slots, ref_sweep, radar_frames, radars_known, map, t0 } = s;
