@@ -481,10 +481,7 @@ impl Pipeline {
                 // The dense layers and the trajectory header native, channels-last, on the
                 // radar module's output of the features step (or the module here, beside the
                 // first stems, when that did not run it).
-                let out = match &radar {
-                    Some(r) => native.forward_bev_with(&inputs, Some(r)),
-                    None => native.forward_bev(&inputs),
-                };
+                let out = native.forward_bev_with(&inputs, radar.as_ref());
                 if let (Some(m), Some(r)) = (native.radar(), radar) {
                     m.recycle(r);
                 }

@@ -315,23 +315,28 @@ impl NativeDense {
     /// side), for per-layer timing (`tools/examples/forward_layers.rs --engine native`); the same
     /// computation.
     pub fn forward_bev_marked(&self, inputs: &BevInputs, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
-        // The radar module on the graph as the features stage left it (none when the inputs
-        // were built with radar off).
-        let radar = match &self.radar {
-            Some(module) if inputs.radar.sweeps() > 0 => RadarIn::Graph(module, &inputs.radar),
+        self.forward_inputs(inputs, None, mark)
+    }
+
+    /// [`Self::forward_bev`] with the radar module's output on the inputs' graph computed by
+    /// the caller when given (`radar`: [`NativeRadar::forward_graph`]'s, as `Pipeline::run`
+    /// computes it in the features step); without it, as [`Self::forward_bev`].
+    pub fn forward_bev_with(&self, inputs: &BevInputs, radar: Option<&Act>) -> DenseOutput {
+        self.forward_inputs(inputs, radar, &mut |_, _| {})
+    }
+
+    /// The dense forward of built inputs: the radar features `radar` when given, else the
+    /// radar module on the graph as the features stage left it (none when the inputs were
+    /// built with radar off).
+    fn forward_inputs(&self, inputs: &BevInputs, radar: Option<&Act>, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
+        let radar = match (&self.radar, radar) {
+            (None, _) => RadarIn::None,
+            (Some(_), Some(a)) => RadarIn::Ready(a),
+            (Some(module), None) if inputs.radar.sweeps() > 0 => RadarIn::Graph(module, &inputs.radar),
             _ => RadarIn::None,
         };
         let (l, m) = (&inputs.lidar, &inputs.map);
         self.forward_from(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar, mark)
-    }
-
-    /// [`Self::forward_bev`] with the radar module's output on the inputs' graph computed by
-    /// the caller (`radar`: [`NativeRadar::forward_graph`]'s, as `Pipeline::run` computes it in
-    /// the features step; `None` without radar).
-    pub fn forward_bev_with(&self, inputs: &BevInputs, radar: Option<&Act>) -> DenseOutput {
-        let (l, m) = (&inputs.lidar, &inputs.map);
-        let radar = radar.filter(|_| self.radar.is_some()).map_or(RadarIn::None, RadarIn::Ready);
-        self.forward_from(&l.data, [l.shape[0], l.shape[1], l.shape[2]], &m.data, [m.shape[0], m.shape[1], m.shape[2]], radar, &mut |_, _| {})
     }
 
     /// Gives a forward's outputs back for the next forward to reuse (optional: without it the
