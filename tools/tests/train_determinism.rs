@@ -10,7 +10,7 @@ use liranet_tools::train::run::{Recipe, train};
 fn training_is_deterministic_given_the_seed() {
     let mut cfg = RuntimeConfig::compact();
     (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-    let recipe = Recipe { seeds: vec![liranet_tools::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 3, batch: 2, lr: 1e-3, seed: 7, checkpoint_every: 10, trajectory: TrajectoryFormulation::Mtp, modes: 2, settings: Default::default(), network: Default::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1 };
+    let recipe = Recipe { seeds: vec![liranet_tools::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 3, batch: 2, lr: 1e-3, seed: 7, checkpoint_every: 10, trajectory: TrajectoryFormulation::Mtp, modes: 2, settings: Default::default(), network: Default::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None };
     let base = std::env::temp_dir().join(format!("liranet-det-{}", std::process::id()));
     let run = |name: &str| {
         let dir = base.join(name);

@@ -83,6 +83,7 @@ pub fn run(args: Args) {
             keep_empty_frames: true,
             mirror_share: 0.5,
             world_size: 1,
+            init: None,
         };
         let pb = bar(steps as u64, v.name);
         let model = liranet_tools::train::run::train(&recipe, &dir, &mut |s, _| pb.set_position(s as u64), &mut |m| pb.set_message(m.to_string())).unwrap_or_else(|e| fail(e));

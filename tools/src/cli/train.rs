@@ -96,6 +96,11 @@ pub struct Args {
     /// Weight λ of the trajectory loss in L = L_det + λ L_traj (the paper leaves it open).
     #[arg(long, default_value_t = 0.5)]
     lambda: f32,
+    /// Start from this weights file's network instead of a fresh initialisation (a fine-tune,
+    /// with the recipe's own schedule from step 0); its shape must be the recipe's. The
+    /// recipe names the file by path, size and hash.
+    #[arg(long)]
+    init: Option<PathBuf>,
     /// Output directory (checkpoint, state, final model).
     #[arg(long)]
     out: PathBuf,
@@ -109,7 +114,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, map_dropout, lambda, out, nuscenes, ns } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, map_dropout, lambda, init, out, nuscenes, ns } = args;
     let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
@@ -151,7 +156,7 @@ pub fn run(args: Args) {
         ..TrainSettings::default()
     };
     let network = if legacy_shape { liranet_tools::train::run::NetworkShape::legacy() } else { Default::default() };
-    let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share, world_size: workers.len().max(1) };
+    let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share, world_size: workers.len().max(1), init: init.as_deref().map(liranet_tools::train::run::InitWeights::of).transpose().unwrap_or_else(|e| fail(e)) };
     std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
     let source = nuscenes.map(|root| liranet_tools::data::nuscenes::replay::Source { root, version, split, skip_bad, radar_compensated, radar_devkit_filters });
     let recipe_text = match &source {

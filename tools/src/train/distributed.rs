@@ -377,7 +377,7 @@ mod tests {
         // A training run on two CPU workers is refused with that reason before it simulates or
         // reads any data.
         use crate::train::run::{NetworkShape, Recipe, train_on};
-        let recipe = Recipe { seeds: vec![1], config: tiny(), seconds: 3.0, every: 4, steps: 2, batch: 2, lr: 1e-3, seed: 1, checkpoint_every: 1, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.0, world_size: 2 };
+        let recipe = Recipe { seeds: vec![1], config: tiny(), seconds: 3.0, every: 4, steps: 2, batch: 2, lr: 1e-3, seed: 1, checkpoint_every: 1, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.0, world_size: 2, init: None };
         let dir = std::env::temp_dir().join(format!("liranet-ddp-flex-{}", std::process::id()));
         let mut said = Vec::new();
         let e = train_on(&recipe, None, &[Device::flex(), Device::flex()], &dir, &mut |_, _| {}, &mut |m| said.push(m.to_string())).unwrap_err();

@@ -68,6 +68,54 @@ pub struct Recipe {
     /// global batches do not depend on it.
     #[serde(default = "one")]
     pub world_size: usize,
+    /// Weights the run starts from instead of a fresh initialisation (a fine-tune; absent:
+    /// fresh, and left out of the recipe's JSON, so that older recipes still resume). Read at
+    /// step 0 only: a resumed run goes on from its own checkpoint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init: Option<InitWeights>,
+}
+
+/// A weights file a run starts from, named by its size and FNV-1a hash as well as its path, so
+/// that the recipe says which file it was and a file changed since is refused.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InitWeights {
+    /// Where the file was read.
+    pub path: PathBuf,
+    /// Its length, bytes.
+    pub bytes: u64,
+    /// FNV-1a (64 bit) of its bytes, hex.
+    pub fnv1a64: String,
+}
+
+impl InitWeights {
+    /// Names the file at `path` (read to hash it).
+    pub fn of(path: &Path) -> Result<InitWeights, String> {
+        let b = std::fs::read(path).map_err(|e| format!("--init {}: {e}", path.display()))?;
+        Ok(InitWeights { path: path.to_path_buf(), bytes: b.len() as u64, fnv1a64: format!("{:016x}", fnv1a64(&b)) })
+    }
+
+    /// The network in the file, on `device`, after checking that it is still the file the
+    /// recipe names and that its shape is `want`'s (the Laplace-scale calibration aside: a
+    /// fine-tune trains the scales themselves, and `liranet calibrate` fits the factors anew).
+    fn load(&self, cfg: &RuntimeConfig, want: &LiRaNetConfig, device: &Device) -> Result<LiRaNet, String> {
+        let now = InitWeights::of(&self.path)?;
+        if now != *self {
+            return Err(format!("--init {}: the file changed since the recipe named it ({} bytes, FNV-1a {} then; {} bytes, {} now)", self.path.display(), self.bytes, self.fnv1a64, now.bytes, now.fnv1a64));
+        }
+        let (net, mut got) = weights::load(&self.path, cfg, device).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
+        got.scale_calibration = None;
+        let (g, w) = (serde_json::to_value(&got).unwrap(), serde_json::to_value(want).unwrap());
+        if g != w {
+            let differ: Vec<String> = w.as_object().into_iter().flatten().filter(|(k, v)| g.get(k.as_str()) != Some(v)).map(|(k, v)| format!("{k}: {} (recipe {v})", g.get(k.as_str()).map_or("absent".into(), |x| x.to_string()))).collect();
+            return Err(format!("--init {}: a network of another shape than the recipe's: {}", self.path.display(), differ.join(", ")));
+        }
+        Ok(net)
+    }
+}
+
+/// FNV-1a, 64 bit.
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
 /// The network widths a recipe chooses (the rest follows from the runtime config).
@@ -247,7 +295,15 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
         }
         (net, st)
     } else {
-        (ncfg.init(&device), State { step: 0, losses: Vec::new(), recipe: recipe.clone(), workers: vec![(0, recipe.world_size)] })
+        let net = match &recipe.init {
+            None => ncfg.init(&device),
+            Some(init) => {
+                let net = init.load(cfg, &ncfg, &device)?;
+                message(&format!("starting from the weights of {}", init.path.display()));
+                net
+            }
+        };
+        (net, State { step: 0, losses: Vec::new(), recipe: recipe.clone(), workers: vec![(0, recipe.world_size)] })
     };
     if recipe.mirror_share > 0.0 && (cfg.lidar.y_min + cfg.lidar.y_max).abs() > 1e-9 {
         return Err(format!("mirroring needs a grid symmetric about y = 0 (y from {} to {})", cfg.lidar.y_min, cfg.lidar.y_max));
@@ -279,7 +335,7 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
         return Err("no training frame holds a vehicle".into());
     }
     message(&format!("{} training samples ({:.0} MB)", data.len(), data.iter().map(|s| s.bytes()).sum::<usize>() as f64 / 1e6));
-    if recipe.trajectory == TrajectoryFormulation::Multipath && !resuming {
+    if recipe.trajectory == TrajectoryFormulation::Multipath && !resuming && recipe.init.is_none() {
         let a = anchors_from(&data, cfg, recipe.modes, recipe.seed)?;
         let t = cfg.waypoints();
         if !net.set_anchors(Tensor::<1>::from_floats(a.as_slice(), &device).reshape([recipe.modes, t, 2])) {
@@ -346,7 +402,7 @@ mod tests {
     fn an_interrupted_run_resumes_to_the_same_step_count() {
         let mut cfg = RuntimeConfig::compact();
         (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Multipath, modes: 3, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1 };
+        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Multipath, modes: 3, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None };
         let dir = std::env::temp_dir().join(format!("liranet-train-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         // "Interrupt" after 2 steps by running a 2-step copy of the recipe's state, then resume.
@@ -372,11 +428,73 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 
+    /// Every tensor of two weights files, by name.
+    fn tensors(path: &Path) -> std::collections::BTreeMap<String, Vec<f32>> {
+        let bytes = std::fs::read(path).unwrap();
+        let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+        st.tensors().into_iter().map(|(name, t)| (name, t.data().chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())).collect()
+    }
+
+    fn largest_difference(a: &std::collections::BTreeMap<String, Vec<f32>>, b: &std::collections::BTreeMap<String, Vec<f32>>) -> f32 {
+        assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+        a.iter().flat_map(|(k, v)| v.iter().zip(&b[k]).map(|(x, y)| (x - y).abs())).fold(0.0, f32::max)
+    }
+
+    /// A run started from a weights file (`--init`) starts from that network, not a fresh one:
+    /// with a learning rate too small to move an f32 weight by a visible amount (1e-12, Adam's
+    /// steps being about the learning rate), one step later every tensor is the file's within
+    /// 1e-9, while a run without it differs by far more (at least by the file's own first
+    /// Adam step, ~1e-3: the fresh initialisation itself may even be the file's, burn's
+    /// seed being global to the process and the tests running side by side). The recipe names the file;
+    /// a file changed since, a network of another shape and a resume with another file are
+    /// refused.
+    #[test]
+    fn a_run_from_weights_starts_from_them_and_refuses_another_shape_or_file() {
+        let mut cfg = RuntimeConfig::compact();
+        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
+        let base = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 1, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 1, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None };
+        let dir = std::env::temp_dir().join(format!("liranet-train-init-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let first = train(&base, &dir.join("a"), &mut |_, _| {}, &mut |_| {}).unwrap();
+        let init = InitWeights::of(&first).unwrap();
+        assert_eq!(init.bytes, std::fs::metadata(&first).unwrap().len());
+        let tiny = Recipe { seed: 2, lr: 1e-12, init: Some(init.clone()), settings: TrainSettings { lr: 1e-12, ..base.settings }, ..base.clone() };
+        let mut said = Vec::new();
+        let tuned = train(&tiny, &dir.join("b"), &mut |_, _| {}, &mut |m| said.push(m.to_string())).unwrap();
+        assert!(said.iter().any(|m| m.starts_with("starting from the weights of")), "{said:?}");
+        let fresh = train(&Recipe { init: None, ..tiny.clone() }, &dir.join("c"), &mut |_, _| {}, &mut |_| {}).unwrap();
+        let (a, b, c) = (tensors(&first), tensors(&tuned), tensors(&fresh));
+        let (same, other) = (largest_difference(&a, &b), largest_difference(&a, &c));
+        assert!(same <= 1e-9, "the fine-tune moved a weight by {same}");
+        assert!(other > 1e-4, "a run without --init is only {other} from the file: the test cannot tell them apart");
+        // The recipe in the run's state names the file.
+        let st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("b/state.json")).unwrap()).unwrap();
+        assert_eq!(st["recipe"]["init"]["fnv1a64"], serde_json::json!(init.fnv1a64));
+        // Without an init the recipe's JSON has no such field (older recipes resume as before).
+        let st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("c/state.json")).unwrap()).unwrap();
+        assert!(st["recipe"].get("init").is_none());
+        // Another network shape (narrower radar) is refused, naming what differs.
+        let narrow = Recipe { network: NetworkShape { radar_hidden: Some(16), ..NetworkShape::default() }, ..tiny.clone() };
+        let e = train(&narrow, &dir.join("d"), &mut |_, _| {}, &mut |_| {}).unwrap_err();
+        assert!(e.contains("another shape") && e.contains("radar_hidden: 32 (recipe 16)"), "{e}");
+        // Resuming run b with another file is refused (the recipe differs).
+        let other = Recipe { init: Some(InitWeights::of(&fresh).unwrap()), steps: 2, ..tiny.clone() };
+        let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("b/state.json")).unwrap()).unwrap();
+        st["recipe"]["steps"] = 2.into();
+        std::fs::write(dir.join("b/state.json"), serde_json::to_string(&st).unwrap()).unwrap();
+        assert!(train(&other, &dir.join("b"), &mut |_, _| {}, &mut |_| {}).unwrap_err().contains("another recipe"));
+        // A file changed since the recipe named it is refused.
+        std::fs::copy(&fresh, &first).unwrap();
+        let e = train(&tiny, &dir.join("e"), &mut |_, _| {}, &mut |_| {}).unwrap_err();
+        assert!(e.contains("changed since the recipe named it"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
     #[test]
     fn a_run_checkpointed_by_two_workers_resumes_on_one_and_records_both() {
         let mut cfg = RuntimeConfig::compact();
         (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 2, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1 };
+        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 2, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None };
         let dir = std::env::temp_dir().join(format!("liranet-train-world-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         // A recipe naming two workers without their devices is refused before anything runs.

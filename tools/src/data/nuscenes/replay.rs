@@ -275,7 +275,7 @@ mod tests {
         use crate::train::run::{NetworkShape, Recipe};
         use crate::train::trainer::TrainSettings;
         use liranet::model::network::TrajectoryFormulation;
-        Recipe { seeds: vec![], config: cfg, seconds: 0.0, every: 1, steps: 2, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 10, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1 }
+        Recipe { seeds: vec![], config: cfg, seconds: 0.0, every: 1, steps: 2, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 10, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None }
     }
 
     #[test]
