@@ -33,6 +33,11 @@ pub struct Args {
     /// motion-evidence probes with the empty-road false positives.
     #[arg(long)]
     diagnostics: bool,
+    /// Withhold the map from every model (no map raster is set: each run reports NO_MAP and
+    /// the map channels are zero), as a car without an HD map runs. The diagnostics' probe
+    /// scenes keep their own map / no-map variants.
+    #[arg(long, conflicts_with = "nuscenes")]
+    no_map: bool,
     /// Evaluate on the keyframes (2 Hz, after the history warm-up) of a nuScenes-format dataset
     /// (this dataroot) instead of simulated held-out seeds; --seeds and --seconds are then not
     /// used.
@@ -49,7 +54,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) {
-    let Args { models, seeds, seconds, plots, out, diagnostics, nuscenes, ns, recording } = args;
+    let Args { models, seeds, seconds, plots, out, diagnostics, no_map, nuscenes, ns, recording } = args;
     if let Some(r) = recording {
         // Read it first, so that a file that is not a recording gets that message instead.
         let f = std::fs::File::open(&r).unwrap_or_else(|e| fail(format!("{}: {e}", r.display())));
@@ -79,6 +84,7 @@ pub fn run(args: Args) {
         .collect();
     let cfgs: Vec<Config> = models.iter().map(|(p, _, _)| liranet::model::weights::read_configs(p).unwrap_or_else(|e| fail(e)).0).collect();
     let zero_idx = if diagnostics { cfgs.iter().position(|c| c.radar.enabled) } else { None };
+    let map = if no_map { protocol::MapInput::Withheld } else { protocol::MapInput::AsRecorded };
     let runs_per_seed = models.len() + zero_idx.is_some() as usize;
     let scene_count = dataset.as_ref().map(|d| d.streams.len()).unwrap_or(seeds.len());
     let pb = bar((runs_per_seed * scene_count) as u64, "evaluating");
@@ -90,13 +96,13 @@ pub fn run(args: Args) {
         for (k, st) in &ds.streams {
             for (mi, (path, label, _)) in models.iter().enumerate() {
                 pb.set_message(format!("{}: {label}", st.name));
-                let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics };
+                let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics, map };
                 frames[mi].extend(protocol::collect_nuscenes_scene(&cfgs[mi], path, &ds.db, st, &ro, opts, *k as u64).unwrap_or_else(|e| fail(e)));
                 pb.inc(1);
             }
             if let Some(zi) = zero_idx {
                 pb.set_message(format!("{}: {} (radar zeroed)", st.name, models[zi].1));
-                let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false };
+                let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false, map };
                 zeroed.extend(protocol::collect_nuscenes_scene(&cfgs[zi], &models[zi].0, &ds.db, st, &ro, opts, *k as u64).unwrap_or_else(|e| fail(e)));
                 pb.inc(1);
             }
@@ -108,13 +114,13 @@ pub fn run(args: Args) {
         let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
         for (mi, (path, label, _)) in models.iter().enumerate() {
             pb.set_message(format!("{seed}: {label}"));
-            let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics };
+            let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics, map };
             frames[mi].extend(protocol::collect_scene(&cfgs[mi], path, &scene, opts).unwrap_or_else(|e| fail(e)));
             pb.inc(1);
         }
         if let Some(zi) = zero_idx {
             pb.set_message(format!("{seed}: {} (radar zeroed)", models[zi].1));
-            let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false };
+            let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false, map };
             zeroed.extend(protocol::collect_scene(&cfgs[zi], &models[zi].0, &scene, opts).unwrap_or_else(|e| fail(e)));
             pb.inc(1);
         }
@@ -143,7 +149,7 @@ pub fn run(args: Args) {
             if ds.streams.len() > 10 { ", …" } else { "" },
             if ds.skipped.is_empty() { String::new() } else { format!("; {} scene(s) skipped for bad files ({})", ds.skipped.len(), ds.skipped.iter().map(|s| s.0.as_str()).collect::<Vec<_>>().join(", ")) }
         ),
-        _ => format!("Held-out seeds {:?}, {} s each, 10 Hz frames after the history warm-up", seeds, seconds),
+        _ => format!("Held-out seeds {:?}, {} s each, 10 Hz frames after the history warm-up{}", seeds, seconds, if no_map { ", **the map withheld** from every model (no map raster set: every run NO_MAP)" } else { "" }),
     };
     let mut md = format!(
         "{}. Intervals: 95 % percentile bootstrap over scenes ({} resamples, fixed seed).\n\n### Detection\n\n{}\n### Trajectories at fixed recall (most probable mode; ADE over t = 0, 1, 2, 3 s, FDE at 3 s, metres)\n\n{}\n{}",

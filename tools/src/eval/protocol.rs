@@ -50,6 +50,17 @@ pub enum RadarInput {
     Dropped,
 }
 
+/// Whether the scene's map reaches the pipeline during a replay.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MapInput {
+    /// The scene's map raster is set before the first event.
+    #[default]
+    AsRecorded,
+    /// No map is set (a car without an HD map): every run reports `NO_MAP` and the network's
+    /// map channels are zero.
+    Withheld,
+}
+
 /// As [`replay_frames`], with the pipeline and the label index passed to `on_frame` (which may
 /// build further inputs from the pipeline) and a choice of radar input.
 pub fn replay_with(
@@ -60,7 +71,7 @@ pub fn replay_with(
     radar: RadarInput,
     on_frame: &mut dyn FnMut(&Pipeline, usize, &FrameLabels, RunOutput) -> Result<(), String>,
 ) -> Result<(), String> {
-    replay_selected(cfg, model, scene, decode, radar, &ten_hz_after_warmup, on_frame)
+    replay_selected(cfg, model, scene, decode, radar, MapInput::AsRecorded, &ten_hz_after_warmup, on_frame)
 }
 
 /// The frames the protocol evaluates on a native scene: every second lidar sweep (10 Hz) once
@@ -70,13 +81,15 @@ pub fn ten_hz_after_warmup(i: usize, _: &FrameLabels, warm: bool) -> bool {
 }
 
 /// As [`replay_with`], evaluating the lidar frames `select(index, labels, warm)` picks (`warm`:
-/// the history window has passed since the first lidar frame).
+/// the history window has passed since the first lidar frame), with a choice of map input too.
+#[allow(clippy::too_many_arguments)]
 pub fn replay_selected(
     cfg: &Config,
     model: &std::path::Path,
     scene: &Scene,
     decode: Option<DecodeConfig>,
     radar: RadarInput,
+    map: MapInput,
     select: &dyn Fn(usize, &FrameLabels, bool) -> bool,
     on_frame: &mut dyn FnMut(&Pipeline, usize, &FrameLabels, RunOutput) -> Result<(), String>,
 ) -> Result<(), String> {
@@ -87,7 +100,9 @@ pub fn replay_selected(
     }
     let first = scene.labels[0].t_us;
     let warmup = (cfg.history_window_s() * 1e6) as i64;
-    scene.set_map(&p).map_err(|e| e.to_string())?;
+    if map == MapInput::AsRecorded {
+        scene.set_map(&p).map_err(|e| e.to_string())?;
+    }
     let mut i = 0;
     for e in &scene.events {
         if radar == RadarInput::Dropped && matches!(e, Event::Radar { .. }) {
@@ -166,6 +181,8 @@ pub struct CollectOptions {
     /// Also run the trajectory header on ROIs at the ground-truth boxes
     /// ([`GtRecord::roi_prediction`]).
     pub gt_rois: bool,
+    /// Map input (`liranet eval --no-map` withholds it).
+    pub map: MapInput,
 }
 
 /// A tensor's elements as f32 on the host.
@@ -245,7 +262,7 @@ pub fn collect_scene_selected(cfg: &Config, model: &std::path::Path, scene: &Sce
     let mut frames = Vec::new();
     let decode = DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() };
     let net = gt_roi_net(cfg, model, opts)?;
-    replay_selected(cfg, model, scene, Some(decode), opts.radar, select, &mut |p, i, _, out| {
+    replay_selected(cfg, model, scene, Some(decode), opts.radar, opts.map, select, &mut |p, i, _, out| {
         frames.push(frame_record(cfg, p, &net, scene.seed, &scene.labels, i, out)?);
         Ok(())
     })?;
@@ -269,6 +286,9 @@ pub fn collect_nuscenes_scene(
     scene_id: u64,
 ) -> Result<Vec<FrameRecord>, String> {
     use crate::data::nuscenes::replay as nr;
+    if opts.map == MapInput::Withheld {
+        return Err("the map cannot be withheld on a nuScenes-format dataset yet (its replay sets the log's basemap, or none when the log has no map); evaluate simulated seeds with --no-map".into());
+    }
     let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
     p.load_model(model).map_err(|e| e.to_string())?;
     p.set_decode_config(DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() });
@@ -578,6 +598,38 @@ pub(crate) mod tests {
         })
         .unwrap();
         assert!(checked > 0, "no detection to check");
+    }
+
+    /// `MapInput::Withheld` (`liranet eval --no-map`): no run of the replay has a map and the
+    /// network's map channels are zero; as recorded, every run has the scene's map (channels
+    /// not all zero); and the outputs differ (the map is an input the network reads).
+    #[test]
+    fn a_withheld_map_reaches_no_run() {
+        let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/liranet-compact.safetensors");
+        if !model.exists() {
+            eprintln!("skipped: {} missing", model.display());
+            return;
+        }
+        let (cfg, _) = liranet::model::weights::read_configs(&model).unwrap();
+        let scene = Scene::simulate(&SceneConfig::new(77, 1.2));
+        let mut seen: Vec<Vec<(bool, bool, Vec<(f64, f64)>)>> = Vec::new();
+        for map in [MapInput::AsRecorded, MapInput::Withheld] {
+            let mut runs = Vec::new();
+            let decode = DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() };
+            replay_selected(&cfg, &model, &scene, Some(decode), RadarInput::AsRecorded, map, &ten_hz_after_warmup, &mut |p, _, _, out| {
+                let inputs = p.inputs(out.t_ref_us).map_err(|e| e.to_string())?;
+                let any_map = inputs.map.data.iter().any(|&v| v != 0.0);
+                runs.push((out.info.map_present, any_map, out.detections.iter().map(|d| (d.bbox.x, d.score)).collect()));
+                Ok(())
+            })
+            .unwrap();
+            seen.push(runs);
+        }
+        let (with, without) = (&seen[0], &seen[1]);
+        assert!(!with.is_empty() && with.len() == without.len(), "{} / {} runs", with.len(), without.len());
+        assert!(with.iter().all(|r| r.0 && r.1), "a run without the scene's map while it was set");
+        assert!(without.iter().all(|r| !r.0 && !r.1), "a run with a map while it was withheld");
+        assert!(with.iter().zip(without).any(|(a, b)| a.2 != b.2), "the same detections with and without the map");
     }
 
     #[test]
