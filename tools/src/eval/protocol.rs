@@ -564,17 +564,23 @@ pub(crate) mod tests {
         gts.iter().map(|g| DetRecord { bbox: g.bbox, score: 0.9, modes: vec![(1.0, g.future.iter().map(|f| { let f = f.unwrap(); [f[0], f[1], 0.5, 0.5] }).collect())], actor_scales: vec![[0.5, 0.5]; g.future.len()] }).collect()
     }
 
+    /// The shipped default model, its runtime config and a 1.2 s scene (seed 77); `None`, with
+    /// a note, when the model file is missing.
+    fn shipped_model_and_a_short_scene() -> Option<(std::path::PathBuf, Config, Scene)> {
+        let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/liranet-compact.safetensors");
+        if !model.exists() {
+            eprintln!("skipped: {} missing", model.display());
+            return None;
+        }
+        let (cfg, _) = liranet::model::weights::read_configs(&model).unwrap();
+        Some((model, cfg, Scene::simulate(&SceneConfig::new(77, 1.2))))
+    }
+
     #[test]
     fn rois_at_the_detected_boxes_reproduce_the_runtime_trajectories() {
         // The ground-truth-ROI path (inputs → batch → forward → trajectories → decode) with ROIs
         // placed at the runtime's own detections gives the runtime's trajectories.
-        let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/liranet-compact.safetensors");
-        if !model.exists() {
-            eprintln!("skipped: {} missing", model.display());
-            return;
-        }
-        let (cfg, _) = liranet::model::weights::read_configs(&model).unwrap();
-        let scene = Scene::simulate(&SceneConfig::new(77, 1.2));
+        let Some((model, cfg, scene)) = shipped_model_and_a_short_scene() else { return };
         let device = liranet::model::device::device_for(cfg.device).unwrap();
         let net = liranet::model::weights::load(&model, &cfg, &device).unwrap();
         let mut checked = 0;
@@ -605,13 +611,7 @@ pub(crate) mod tests {
     /// not all zero); and the outputs differ (the map is an input the network reads).
     #[test]
     fn a_withheld_map_reaches_no_run() {
-        let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/liranet-compact.safetensors");
-        if !model.exists() {
-            eprintln!("skipped: {} missing", model.display());
-            return;
-        }
-        let (cfg, _) = liranet::model::weights::read_configs(&model).unwrap();
-        let scene = Scene::simulate(&SceneConfig::new(77, 1.2));
+        let Some((model, cfg, scene)) = shipped_model_and_a_short_scene() else { return };
         let mut seen: Vec<Vec<(bool, bool, Vec<(f64, f64)>)>> = Vec::new();
         for map in [MapInput::AsRecorded, MapInput::Withheld] {
             let mut runs = Vec::new();

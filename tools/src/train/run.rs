@@ -390,6 +390,13 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
 mod tests {
     use super::*;
 
+    /// A one-step single-trajectory recipe on a 24 m grid and one busy 3 s scene.
+    fn tiny_recipe() -> Recipe {
+        let mut cfg = RuntimeConfig::compact();
+        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
+        Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 1, batch: 2, lr: 1e-3, seed: 1, checkpoint_every: 1, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None }
+    }
+
     #[test]
     fn schedule_shape() {
         assert_eq!(lr_at(1.0, 0, 100), 1.0);
@@ -400,9 +407,7 @@ mod tests {
 
     #[test]
     fn an_interrupted_run_resumes_to_the_same_step_count() {
-        let mut cfg = RuntimeConfig::compact();
-        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Multipath, modes: 3, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None };
+        let recipe = Recipe { steps: 4, batch: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Multipath, modes: 3, ..tiny_recipe() };
         let dir = std::env::temp_dir().join(format!("liranet-train-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         // "Interrupt" after 2 steps by running a 2-step copy of the recipe's state, then resume.
@@ -450,9 +455,7 @@ mod tests {
     /// refused.
     #[test]
     fn a_run_from_weights_starts_from_them_and_refuses_another_shape_or_file() {
-        let mut cfg = RuntimeConfig::compact();
-        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        let base = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 1, batch: 1, lr: 1e-3, seed: 1, checkpoint_every: 1, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None };
+        let base = Recipe { batch: 1, ..tiny_recipe() };
         let dir = std::env::temp_dir().join(format!("liranet-train-init-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let first = train(&base, &dir.join("a"), &mut |_, _| {}, &mut |_| {}).unwrap();
@@ -492,9 +495,7 @@ mod tests {
 
     #[test]
     fn a_run_checkpointed_by_two_workers_resumes_on_one_and_records_both() {
-        let mut cfg = RuntimeConfig::compact();
-        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -12.0, 12.0);
-        let recipe = Recipe { seeds: vec![crate::train::busy_seed(&cfg, 3.0, 4, 2)], config: cfg, seconds: 3.0, every: 4, steps: 4, batch: 2, lr: 1e-3, seed: 1, checkpoint_every: 2, trajectory: TrajectoryFormulation::Single, modes: 1, settings: TrainSettings::default(), network: NetworkShape::default(), keep_empty_frames: true, mirror_share: 0.5, world_size: 1, init: None };
+        let recipe = Recipe { steps: 4, checkpoint_every: 2, ..tiny_recipe() };
         let dir = std::env::temp_dir().join(format!("liranet-train-world-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         // A recipe naming two workers without their devices is refused before anything runs.
