@@ -91,18 +91,24 @@ impl InitWeights {
     /// Names the file at `path` (read to hash it).
     pub fn of(path: &Path) -> Result<InitWeights, String> {
         let b = std::fs::read(path).map_err(|e| format!("--init {}: {e}", path.display()))?;
-        Ok(InitWeights { path: path.to_path_buf(), bytes: b.len() as u64, fnv1a64: format!("{:016x}", fnv1a64(&b)) })
+        Ok(InitWeights::named(path, &b))
+    }
+
+    fn named(path: &Path, b: &[u8]) -> InitWeights {
+        InitWeights { path: path.to_path_buf(), bytes: b.len() as u64, fnv1a64: format!("{:016x}", fnv1a64(b)) }
     }
 
     /// The network in the file, on `device`, after checking that it is still the file the
     /// recipe names and that its shape is `want`'s (the Laplace-scale calibration aside: a
     /// fine-tune trains the scales themselves, and `liranet calibrate` fits the factors anew).
     fn load(&self, cfg: &RuntimeConfig, want: &LiRaNetConfig, device: &Device) -> Result<LiRaNet, String> {
-        let now = InitWeights::of(&self.path)?;
+        // Read once: the bytes hashed are the bytes loaded.
+        let bytes = std::fs::read(&self.path).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
+        let now = InitWeights::named(&self.path, &bytes);
         if now != *self {
             return Err(format!("--init {}: the file changed since the recipe named it ({} bytes, FNV-1a {} then; {} bytes, {} now)", self.path.display(), self.bytes, self.fnv1a64, now.bytes, now.fnv1a64));
         }
-        let (net, mut got) = weights::load(&self.path, cfg, device).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
+        let (net, mut got) = weights::load_bytes(bytes, &self.path.display().to_string(), cfg, device).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
         got.scale_calibration = None;
         let (g, w) = (serde_json::to_value(&got).unwrap(), serde_json::to_value(want).unwrap());
         if g != w {
