@@ -25,6 +25,7 @@ use liranet::Config;
 use super::protocol::{CollectOptions, ModelReport, RECALLS, RecallPoint, collect_scene, match_all};
 use super::records::{FrameRecord, TruePositive, eq2_points, eq2_truth, whole_second_indices};
 use super::metrics::ade_fde;
+use super::plots::{ATTRIBUTES, Attribute};
 use super::stats::{Interval, ci, scene_sums, seeds_of};
 use super::tables::metres;
 use crate::sim::scene::{Scene, SceneConfig};
@@ -138,6 +139,39 @@ pub fn ceiling(cfg: &Config, frames: &[FrameRecord]) -> [[Errors; 2]; 2] {
         out[di] = [Errors::of(&all), Errors::of(&mov)];
     }
     out
+}
+
+/// The ceiling on the moving evaluated ground truth by bin of `a` (the breakdowns' bins): per
+/// bin its label and [CV, CA]. Says whether a bin's error is the model's or the benchmark's: a
+/// bin where the oracle CA is no better than CV holds motion that 0.5 s of history cannot
+/// foretell, even from perfect labels.
+pub fn ceiling_by(cfg: &Config, frames: &[FrameRecord], a: &Attribute) -> Vec<(String, [Errors; 2])> {
+    let mut bins: Vec<[Vec<(f64, f64)>; 2]> = vec![[Vec::new(), Vec::new()]; a.edges.len()];
+    for (fi, f) in frames.iter().enumerate() {
+        for (g, gt) in f.gts.iter().enumerate() {
+            let v = (a.value)(gt);
+            // The last edge at or below the value (below the first edge: no bin).
+            let Some(b) = a.edges.iter().rposition(|&e| v >= e) else { continue };
+            if !gt.moving {
+                continue;
+            }
+            for (di, degree) in [1usize, 2].into_iter().enumerate() {
+                if let Some(e) = oracle_error(cfg, frames, fi, g, degree) {
+                    bins[b][di].push(e);
+                }
+            }
+        }
+    }
+    bins.iter()
+        .enumerate()
+        .map(|(i, [cv, ca])| {
+            let label = match a.edges.get(i + 1) {
+                Some(hi) => format!("{}–{}", a.edges[i], hi),
+                None => format!("≥ {}", a.edges[i]),
+            };
+            (label, [Errors::of(cv), Errors::of(ca)])
+        })
+        .collect()
 }
 
 /// |Δψ| histogram edges, degrees (the last bin ends at 180°).
@@ -343,6 +377,12 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
     for (name, k) in [("all evaluated ground truth", 0), ("moving evaluated ground truth", 1)] {
         md.push_str(&format!("| {name} | {} | — | {} / {} | {} / {} |\n", c[0][k].n, metres(c[0][k].ade), metres(c[0][k].fde), metres(c[1][k].ade), metres(c[1][k].fde)));
     }
+    for a in ATTRIBUTES.iter().filter(|a| a.name.starts_with("acceleration")) {
+        for (label, [cv, ca]) in ceiling_by(cfg, first.3, a) {
+            let what = if a.name == "acceleration" { "\\|a\\|" } else { "history-mean \\|a\\|" };
+            md.push_str(&format!("| moving, {what} {label} m/s² | {} | — | {} / {} | {} / {} |\n", cv.n, metres(cv.ade), metres(cv.fde), metres(ca.ade), metres(ca.fde)));
+        }
+    }
     let (mut heading_md, mut recall_md, mut roi_md, mut ceiling_md) = (String::new(), String::new(), String::new(), String::new());
     for m in models {
         model_sections(m.0, m.2, m.3, &mut heading_md, &mut recall_md, &mut roi_md, &mut ceiling_md);
@@ -507,6 +547,38 @@ mod tests {
             assert_eq!((d[0].n, d[1].n), (10, 5));
             assert!(d[0].fde.abs() < 1e-9 && d[1].ade.abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn the_ceiling_by_acceleration_bins_the_moving_vehicles_by_their_value() {
+        // The moving car of the protocol test's frames with its acceleration set per frame:
+        // 0.5, 2, 7, 7 m/s² cycling; the parked car (0 m/s²) is left out as not moving. The
+        // tracks are exact, so both oracles are too: only the counts carry information.
+        let cfg = Config::compact();
+        let accels = [0.5, 2.0, 7.0, 7.0];
+        let mut f = frames(8, |_, g| perfect(g));
+        for (k, fr) in f.iter_mut().enumerate() {
+            for g in &mut fr.gts {
+                if g.moving {
+                    g.accel = -accels[k % 4];
+                }
+            }
+        }
+        let acc = ATTRIBUTES.iter().find(|a| a.name == "acceleration").unwrap();
+        let bins = ceiling_by(&cfg, &f, acc);
+        let counts: Vec<(String, usize, usize)> = bins.iter().map(|(l, [cv, ca])| (l.clone(), cv.n, ca.n)).collect();
+        // Only the frames with a 3 s truth count (the ceiling's rule): 8 frames give the
+        // whole-scene ceiling's n for the moving car.
+        let whole = ceiling(&cfg, &f)[0][1].n;
+        assert_eq!(counts.iter().map(|c| c.1).sum::<usize>(), whole);
+        assert_eq!(counts[0].0, "0–1");
+        assert_eq!(counts[3].0, "≥ 5");
+        assert_eq!(counts[2].1, 0, "no car at 3–5 m/s²");
+        // The |a| ≥ 5 bin has half of them (two of every four frames), the others a quarter each.
+        assert_eq!(counts[3].1 * 2, whole);
+        assert_eq!(counts[0].1 * 4, whole);
+        assert_eq!(counts[1].1 * 4, whole);
+        assert!(bins.iter().all(|(_, [cv, ca])| cv.n == ca.n && (cv.n == 0 || cv.fde.abs() < 1e-9)));
     }
 
     #[test]
