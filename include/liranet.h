@@ -480,7 +480,8 @@ typedef struct liranet_timings {
   double features_ms;
   // Network forward (the dense layers and the trajectory header).
   double network_ms;
-  // Decoding and NMS.
+  // Box decoding and NMS (between the dense layers and the header, which crops at the
+  // boxes), and trajectory decoding.
   double decode_ms;
 } liranet_timings;
 

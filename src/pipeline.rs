@@ -55,9 +55,11 @@ pub struct RunTimings {
     /// Motion compensation and BEV features (on the native engine also the network's radar
     /// feature module: `StageTimings::radar_module_ms`).
     pub features_ms: f64,
-    /// Network forward (dense part and trajectory header).
+    /// Network forward: the dense layers and the trajectory header (not the box decoding
+    /// between them).
     pub network_ms: f64,
-    /// Box decoding, NMS and trajectory decoding.
+    /// Box decoding and NMS (run between the dense layers and the header, which crops at the
+    /// boxes) and trajectory decoding.
     pub decode_ms: f64,
 }
 
@@ -476,6 +478,9 @@ impl Pipeline {
         let dcfg = *read(&self.decode);
         let extent_of = |h: usize, w: usize| GridExtent { x_min: cfg.lidar.x_min, x_max: cfg.lidar.x_min + w as f64 * res, y_min: cfg.lidar.y_min, y_max: cfg.lidar.y_min + h as f64 * res };
         let rois_of = |boxes: &[(crate::decode::BevBox, f64)]| -> Vec<Roi> { boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect() };
+        // The boxes are decoded between the dense layers and the trajectory header (the header
+        // crops at them): their time is the decode stage's, not the network's.
+        let mut box_decoding = std::time::Duration::ZERO;
         let (boxes, wp, logits) = match &model.native {
             Some(native) => {
                 // The dense layers and the trajectory header native, channels-last, on the
@@ -486,7 +491,9 @@ impl Pipeline {
                     m.recycle(r);
                 }
                 let (h, w) = (out.det.h, out.det.w);
+                let tb = Instant::now();
                 let boxes = decode_boxes(&out.det.to_chw(), h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
+                box_decoding = tb.elapsed();
                 let traj = native.header().forward(&out.features, extent_of(h, w), &rois_of(&boxes));
                 native.recycle(out);
                 (boxes, traj.waypoints, traj.mode_logits)
@@ -495,7 +502,10 @@ impl Pipeline {
                 let batch = crate::model::input::batch(&[&inputs], &model.device);
                 let (det, feats) = model.net.forward(batch.lidar, batch.radar.as_ref(), batch.map);
                 let [_, _, h, w] = det.dims();
-                let boxes = decode_boxes(&to_vec(det)?, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
+                let det = to_vec(det)?;
+                let tb = Instant::now();
+                let boxes = decode_boxes(&det, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
+                box_decoding = tb.elapsed();
                 let traj = model.net.trajectories(feats, extent_of(h, w), &rois_of(&boxes));
                 (boxes, to_vec(traj.waypoints)?, to_vec(traj.mode_logits)?)
             }
@@ -509,8 +519,8 @@ impl Pipeline {
         let timings = RunTimings {
             buffering_ms: info.buffering_ms,
             features_ms: info.motion_ms + info.features_ms,
-            network_ms: (t1 - t0).as_secs_f64() * 1e3,
-            decode_ms: (t2 - t1).as_secs_f64() * 1e3,
+            network_ms: (t1 - t0).saturating_sub(box_decoding).as_secs_f64() * 1e3,
+            decode_ms: (box_decoding + (t2 - t1)).as_secs_f64() * 1e3,
         };
         log::debug(("run", 0), || {
             format!(

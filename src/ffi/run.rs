@@ -67,7 +67,8 @@ pub struct liranet_timings {
     pub features_ms: f64,
     /// Network forward (the dense layers and the trajectory header).
     pub network_ms: f64,
-    /// Decoding and NMS.
+    /// Box decoding and NMS (between the dense layers and the header, which crops at the
+    /// boxes), and trajectory decoding.
     pub decode_ms: f64,
 }
 
