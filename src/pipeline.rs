@@ -480,8 +480,7 @@ impl Pipeline {
         let rois_of = |boxes: &[(crate::decode::BevBox, f64)]| -> Vec<Roi> { boxes.iter().map(|(b, _)| Roi { batch: 0, x: b.x, y: b.y, yaw: b.yaw }).collect() };
         // The boxes are decoded between the dense layers and the trajectory header (the header
         // crops at them): their time is the decode stage's, not the network's.
-        let mut box_decoding = std::time::Duration::ZERO;
-        let (boxes, wp, logits) = match &model.native {
+        let (boxes, wp, logits, box_decoding) = match &model.native {
             Some(native) => {
                 // The dense layers and the trajectory header native, channels-last, on the
                 // radar module's output of the features step (or the module here, beside the
@@ -493,10 +492,10 @@ impl Pipeline {
                 let (h, w) = (out.det.h, out.det.w);
                 let tb = Instant::now();
                 let boxes = decode_boxes(&out.det.to_chw(), h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
-                box_decoding = tb.elapsed();
+                let box_decoding = tb.elapsed();
                 let traj = native.header().forward(&out.features, extent_of(h, w), &rois_of(&boxes));
                 native.recycle(out);
-                (boxes, traj.waypoints, traj.mode_logits)
+                (boxes, traj.waypoints, traj.mode_logits, box_decoding)
             }
             None => {
                 let batch = crate::model::input::batch(&[&inputs], &model.device);
@@ -505,9 +504,9 @@ impl Pipeline {
                 let det = to_vec(det)?;
                 let tb = Instant::now();
                 let boxes = decode_boxes(&det, h, w, cfg.lidar.x_min, cfg.lidar.y_min, res, &dcfg);
-                box_decoding = tb.elapsed();
+                let box_decoding = tb.elapsed();
                 let traj = model.net.trajectories(feats, extent_of(h, w), &rois_of(&boxes));
-                (boxes, to_vec(traj.waypoints)?, to_vec(traj.mode_logits)?)
+                (boxes, to_vec(traj.waypoints)?, to_vec(traj.mode_logits)?, box_decoding)
             }
         };
         let t1 = Instant::now();
