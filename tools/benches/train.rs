@@ -19,7 +19,8 @@ fn bench(c: &mut Criterion) {
     let cfg = Config::compact();
     let scene = Scene::simulate(&SceneConfig::new(9100, 3.0));
     let grid = det_grid(&cfg);
-    let data: Vec<CompactSample> = samples(&scene, &cfg, cfg.history_window_s(), 2).unwrap().iter().map(CompactSample::new).filter(|s| !frame_targets(&s.labels, &grid).objects.is_empty()).collect();
+    let shared = std::sync::Arc::new(cfg.clone());
+    let data: Vec<CompactSample> = samples(&scene, &cfg, cfg.history_window_s(), 2).unwrap().iter().map(|s| CompactSample::new(s, &shared).unwrap()).filter(|s| !frame_targets(&s.labels, &grid).objects.is_empty()).collect();
     assert!(data.len() >= 2, "frames with vehicles");
     let mut g = c.benchmark_group("train_step_compact");
     g.sample_size(10).measurement_time(Duration::from_secs(20));

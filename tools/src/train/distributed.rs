@@ -417,7 +417,7 @@ mod tests {
         use crate::sim::scene::{Scene, SceneConfig};
         let scene = Scene::simulate(&SceneConfig::new(crate::train::busy_seed(cfg, 3.0, 10, 2), 3.0));
         let grid = det_grid(cfg);
-        samples(&scene, cfg, 0.5, 10).unwrap().iter().filter(|s| !frame_targets(&s.labels, &grid).objects.is_empty()).map(CompactSample::new).collect()
+        samples(&scene, cfg, 0.5, 10).unwrap().iter().filter(|s| !frame_targets(&s.labels, &grid).objects.is_empty()).map(|s| CompactSample::new(s, &std::sync::Arc::new(cfg.clone())).unwrap()).collect()
     }
 
     fn net_for(cfg: &RuntimeConfig, device: &Device) -> LiRaNet {

@@ -315,6 +315,7 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
         return Err(format!("mirroring needs a grid symmetric about y = 0 (y from {} to {})", cfg.lidar.y_min, cfg.lidar.y_max));
     }
     let mut data: Vec<CompactSample> = Vec::new();
+    let shared_cfg = std::sync::Arc::new(cfg.clone());
     if let Some(src) = source {
         use crate::data::nuscenes::replay;
         message(&format!("reading {}", src.describe()));
@@ -322,7 +323,7 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
         message(&format!("replaying {} scene(s) of {}", sc.streams.len(), src.describe()));
         for (k, st) in &sc.streams {
             for s in replay::samples(cfg, &sc.db, st, &src.replay_options(), *k as u64)? {
-                data.push(CompactSample::new(&s));
+                data.push(CompactSample::new(&s, &shared_cfg)?);
             }
         }
     } else {
@@ -330,7 +331,7 @@ fn train_from(recipe: &Recipe, source: Option<&crate::data::nuscenes::replay::So
         for &seed in &recipe.seeds {
             let scene = Scene::simulate(&SceneConfig::new(seed, recipe.seconds));
             for s in samples(&scene, cfg, cfg.history_window_s(), recipe.every).map_err(|e| e.to_string())? {
-                data.push(CompactSample::new(&s));
+                data.push(CompactSample::new(&s, &shared_cfg)?);
             }
         }
     }

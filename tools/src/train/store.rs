@@ -1,11 +1,15 @@
 //! Compact in-memory training samples: lidar occupancy as the list of occupied cells, the radar
-//! graph as its associated slots only, the map quantised to u8 — about 1 MB a sample instead of
-//! 7 MB — expanded into dense batches on demand.
+//! as its motion-compensated points only (the graph is rebuilt from them, by the runtime's own
+//! `build_graph_in`, when a batch is expanded), the map quantised to u8 — about 0.6 MB a sample
+//! instead of 7 MB — expanded into dense batches on demand.
+
+use std::sync::Arc;
 
 use burn::prelude::*;
 
-use liranet::features::radar::RADAR_FEATURE_DIM;
+use liranet::features::radar::{build_graph_in, RADAR_FEATURE_DIM, RADAR_POINT_DIM};
 use liranet::model::input::{ModelInputs, RadarSlots};
+use liranet::motion::RadarSweepPoints;
 
 use super::targets::{DetGrid, FrameTargets};
 use crate::sim::dataset::Sample;
@@ -14,7 +18,7 @@ use crate::sim::scene::FrameLabels;
 /// One compact sample.
 #[derive(Debug, Clone)]
 pub struct CompactSample {
-    /// Scene seed and lidar frame.
+    /// Scene seed.
     pub seed: u64,
     /// Lidar frame index.
     pub frame: usize,
@@ -22,48 +26,82 @@ pub struct CompactSample {
     pub labels: FrameLabels,
     lidar_shape: [usize; 3],
     lidar_on: Vec<u32>,
-    radar_shape: [usize; 4],
-    radar_slots: Vec<u32>,
-    radar_feats: Vec<[f32; RADAR_FEATURE_DIM]>,
+    /// The graph's points, sweep after sweep (x, y, RCS, v_x, v_y), and how many each sweep has;
+    /// no sweeps when the sample has no radar graph (radar off).
+    radar_points: Vec<[f32; RADAR_POINT_DIM]>,
+    radar_sweep_len: Vec<u32>,
+    /// The configuration the graph is rebuilt under (the one that built it).
+    cfg: Arc<liranet::Config>,
     map_shape: [usize; 3],
     map_q: Vec<u8>,
 }
 
 impl CompactSample {
-    /// Compresses a sample.
-    pub fn new(s: &Sample) -> Self {
+    /// Compresses a sample made under `cfg`. Fails when its radar graph cannot be rebuilt from
+    /// its points (points not sweep after sweep, or another association than `cfg`'s): the
+    /// store would otherwise train on another graph than the runtime's.
+    pub fn new(s: &Sample, cfg: &Arc<liranet::Config>) -> Result<Self, String> {
         let l = &s.inputs.lidar;
         let lidar_on = l.data.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect();
         let g = &s.inputs.radar;
-        let rs = &g.index.shape;
-        let radar_shape = if rs.len() == 4 { [rs[0], rs[1], rs[2], rs[3]] } else { [0, 0, 0, 0] };
-        let mut radar_slots = Vec::new();
-        let mut radar_feats = Vec::new();
-        for (slot, &j) in g.index.data.iter().enumerate() {
-            if j >= 0 {
-                radar_slots.push(slot as u32);
-                let f = &g.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM];
-                radar_feats.push(f.try_into().unwrap());
+        let (mut radar_points, mut radar_sweep_len) = (Vec::new(), Vec::new());
+        if g.has_dense() && g.sweeps() > 0 {
+            radar_sweep_len = vec![0u32; g.sweeps()];
+            for (i, &sweep) in g.point_sweep.data.iter().enumerate() {
+                let sweep = sweep as usize;
+                if sweep >= g.sweeps() || (i > 0 && (sweep as i32) < g.point_sweep.data[i - 1]) {
+                    return Err(format!("sample {}/{}: radar points not stored sweep after sweep", s.seed, s.frame));
+                }
+                radar_sweep_len[sweep] += 1;
+                radar_points.push(g.points.data[i * RADAR_POINT_DIM..(i + 1) * RADAR_POINT_DIM].try_into().unwrap());
             }
         }
         let m = &s.inputs.map;
-        CompactSample {
+        let c = CompactSample {
             seed: s.seed,
             frame: s.frame,
             labels: s.labels.clone(),
             lidar_shape: [l.shape[0], l.shape[1], l.shape[2]],
             lidar_on,
-            radar_shape,
-            radar_slots,
-            radar_feats,
+            radar_points,
+            radar_sweep_len,
+            cfg: cfg.clone(),
             map_shape: [m.shape[0], m.shape[1], m.shape[2]],
             map_q: m.data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect(),
+        };
+        if let Some(pairs) = c.radar_pairs() {
+            if pairs != g.pairs {
+                return Err(format!("sample {}/{}: its radar graph does not rebuild from its points under the training configuration", s.seed, s.frame));
+            }
         }
+        Ok(c)
     }
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.lidar_on.len() * 4 + self.radar_slots.len() * (4 + 4 * RADAR_FEATURE_DIM) + self.map_q.len()
+        self.lidar_on.len() * 4 + self.radar_points.len() * 4 * RADAR_POINT_DIM + self.radar_sweep_len.len() * 4 + self.map_q.len()
+    }
+
+    /// The radar graph's associations rebuilt from the points (None without radar).
+    fn radar_pairs(&self) -> Option<Vec<liranet::features::radar::SweepPairs>> {
+        if self.radar_sweep_len.is_empty() {
+            return None;
+        }
+        let mut sweeps = Vec::with_capacity(self.radar_sweep_len.len());
+        let mut o = 0usize;
+        for &n in &self.radar_sweep_len {
+            let pts = &self.radar_points[o..o + n as usize];
+            let col = |k: usize| pts.iter().map(|p| p[k]).collect::<Vec<f32>>();
+            sweeps.push(RadarSweepPoints { x: col(0), y: col(1), rcs: col(2), vx: col(3), vy: col(4), age_s: vec![0.0; pts.len()] });
+            o += n as usize;
+        }
+        Some(build_graph_in(&self.cfg, &sweeps, Vec::new(), Vec::new(), Vec::new(), false).pairs)
+    }
+
+    /// The radar grid `(sweeps, rows, columns)`.
+    fn radar_grid(&self) -> (usize, usize, usize) {
+        let d = self.cfg.dims();
+        (self.radar_sweep_len.len(), d.radar_height, d.radar_width)
     }
 }
 
@@ -103,19 +141,21 @@ pub fn expand_batch(samples: &[&CompactSample], mirror: &[bool], no_map: &[bool]
             map[k * mc * mh * mw + j] = q as f32 / 255.0;
         }
     }
-    let [m, hr, wr, kk] = samples[0].radar_shape;
+    let (m, hr, wr) = samples[0].radar_grid();
     let radar = (m > 0).then(|| {
         let mut slots = RadarSlots::new(b, m, hr, wr);
         for (k, s) in samples.iter().enumerate() {
-            for (&slot, f) in s.radar_slots.iter().zip(&s.radar_feats) {
-                let slot = slot as usize;
-                if mirror[k] {
-                    // slot = cell-major index · K + neighbour; features x, y, RCS, v_x, v_y, dx, dy.
-                    let (cell, nb) = (slot / kk, slot % kk);
-                    let g = [f[0], -f[1], f[2], f[3], -f[4], f[5], -f[6]];
-                    slots.push_flat(k, mirror_index(cell, hr, wr) * kk + nb, kk, &g);
-                } else {
-                    slots.push_flat(k, slot, kk, f);
+            let Some(pairs) = s.radar_pairs() else { continue };
+            for (sweep, p) in pairs.iter().enumerate() {
+                for (q, &cell) in p.cell.iter().enumerate() {
+                    let f = &p.features[q * RADAR_FEATURE_DIM..(q + 1) * RADAR_FEATURE_DIM];
+                    if mirror[k] {
+                        // Features x, y, RCS, v_x, v_y, dx, dy: the lateral ones negated.
+                        let g = [f[0], -f[1], f[2], f[3], -f[4], f[5], -f[6]];
+                        slots.push(k, sweep, mirror_index(cell as usize, hr, wr), &g);
+                    } else {
+                        slots.push(k, sweep, cell as usize, f);
+                    }
                 }
             }
         }
@@ -172,11 +212,16 @@ mod tests {
         (samples(&scene, &liranet::Config::compact(), 0.5, 4).unwrap(), Device::flex())
     }
 
+    /// A sample compressed under the configuration that made it.
+    fn compact(s: &Sample) -> CompactSample {
+        CompactSample::new(s, &Arc::new(liranet::Config::compact())).unwrap()
+    }
+
     #[test]
     fn compact_samples_expand_to_the_runtime_batch() {
         let (data, d) = scene_samples();
         let s = &data[0];
-        let c = CompactSample::new(s);
+        let c = compact(s);
         assert!(c.bytes() < 2_000_000, "{} bytes", c.bytes());
         let dense = liranet::model::input::batch(&[&s.inputs], &d);
         let back = expand(&[&c], &d);
@@ -193,6 +238,25 @@ mod tests {
             assert_eq!(a.as_ref().map(|s| s.features.clone().into_data().try_to_vec::<f32>().unwrap()), b.as_ref().map(|s| s.features.clone().into_data().try_to_vec::<f32>().unwrap()));
             assert_eq!(ints(&a.as_ref().map(|s| s.cell.clone())), ints(&b.as_ref().map(|s| s.cell.clone())));
         }
+    }
+
+    /// The store keeps the graph's points and nothing per slot, and refuses a configuration
+    /// under which those points associate otherwise than in the sample.
+    #[test]
+    fn the_store_keeps_the_radar_points_and_refuses_another_association() {
+        let (data, _) = scene_samples();
+        let s = &data[0];
+        let c = compact(s);
+        let g = &s.inputs.radar;
+        assert_eq!(c.radar_points.len(), g.points.shape[0]);
+        assert_eq!(c.radar_sweep_len.iter().sum::<u32>() as usize, g.points.shape[0]);
+        let slots: usize = g.pairs.iter().map(|p| p.len()).sum();
+        assert!(slots > 4 * g.points.shape[0], "{slots} slots of {} points: the slots are what was saved", g.points.shape[0]);
+        assert_eq!(c.bytes(), c.lidar_on.len() * 4 + g.points.shape[0] * 20 + g.sweeps() * 4 + c.map_q.len());
+        let mut other = liranet::Config::compact();
+        other.radar.max_distance_cells = Some(2.0);
+        let e = CompactSample::new(s, &Arc::new(other)).unwrap_err();
+        assert!(e.contains("does not rebuild"), "{e}");
     }
 
     #[test]
@@ -233,7 +297,7 @@ mod tests {
     #[test]
     fn mirrored_inputs_reverse_rows_and_negate_lateral_radar_features() {
         let (data, d) = scene_samples();
-        let c = CompactSample::new(&data[0]);
+        let c = compact(&data[0]);
         let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
         let plain = expand(&[&c], &d);
         let mirr = expand_mirrored(&[&c], &[true], &d);
@@ -267,7 +331,7 @@ mod tests {
     #[test]
     fn a_dropped_map_is_zero_and_nothing_else_changes() {
         let (data, d) = scene_samples();
-        let (a, b) = (CompactSample::new(&data[0]), CompactSample::new(&data[1]));
+        let (a, b) = (compact(&data[0]), compact(&data[1]));
         let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
         let want = expand_mirrored(&[&a, &b], &[false, true], &d);
         let got = expand_batch(&[&a, &b], &[false, true], &[true, false], &d);
