@@ -20,7 +20,7 @@ fn radar_slots(d: &Device) -> RadarBatch {
 fn host_slots() -> RadarSlots {
     let mut slots = RadarSlots::new(1, 5, 100, 100);
     for (s, p) in host_graph().pairs.iter().enumerate() {
-        for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(7)) {
+        for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
             slots.push(0, s, cell as usize, f);
         }
     }

@@ -87,8 +87,8 @@ impl RadarSlots {
     }
 
     /// Adds the slot of frame `b`, sweep `sweep`, cell `cell = row · Wr + col` with its unscaled
-    /// edge features (exactly `RADAR_FEATURE_DIM` of them).
-    pub fn push(&mut self, b: usize, sweep: usize, cell: usize, features: &[f32]) {
+    /// edge features.
+    pub fn push(&mut self, b: usize, sweep: usize, cell: usize, features: &[f32; RADAR_FEATURE_DIM]) {
         let flat = b * self.height * self.width + cell;
         if self.active_of[flat] < 0 {
             self.active_of[flat] = self.cells.len() as i32;
@@ -96,13 +96,12 @@ impl RadarSlots {
         }
         self.cell[sweep].push(self.active_of[flat] as i64);
         // As one fixed-size row (a few vector operations, not an iterator over 7 floats).
-        let f: &[f32; RADAR_FEATURE_DIM] = features.try_into().expect("one slot's edge features");
-        self.feats[sweep].extend_from_slice(&std::array::from_fn::<f32, RADAR_FEATURE_DIM, _>(|i| f[i] * RADAR_FEATURE_SCALE[i]));
+        self.feats[sweep].extend_from_slice(&std::array::from_fn::<f32, RADAR_FEATURE_DIM, _>(|i| features[i] * RADAR_FEATURE_SCALE[i]));
     }
 
     /// Adds slot `slot` of frame `b`, a flat index into the graph's `[M, Hr, Wr, K]` layout with
     /// `k` neighbours per cell, with its unscaled edge features.
-    pub fn push_flat(&mut self, b: usize, slot: usize, k: usize, features: &[f32]) {
+    pub fn push_flat(&mut self, b: usize, slot: usize, k: usize, features: &[f32; RADAR_FEATURE_DIM]) {
         let cells = self.height * self.width;
         self.push(b, slot / (cells * k), (slot / k) % cells, features);
     }
@@ -207,7 +206,7 @@ pub fn radar_slots_into(inputs: &[&BevInputs], slots: &mut RadarSlots) -> bool {
     for (bi, i) in inputs.iter().enumerate() {
         for (m, p) in i.radar.pairs.iter().enumerate() {
             slots.reserve(m, p.len());
-            for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(RADAR_FEATURE_DIM)) {
+            for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<RADAR_FEATURE_DIM>().0) {
                 slots.push(bi, m, cell as usize, f);
             }
         }

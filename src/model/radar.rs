@@ -161,7 +161,7 @@ mod tests {
 
     /// One slot of the sparse batch from already-scaled features (undoes the builder's scaling).
     fn push_scaled(slots: &mut RadarSlots, b: usize, sweep: usize, cell: usize, f: &[f32]) {
-        let raw: Vec<f32> = f.iter().zip(RADAR_FEATURE_SCALE).map(|(v, s)| v / s).collect();
+        let raw: [f32; 7] = std::array::from_fn(|i| f[i] / RADAR_FEATURE_SCALE[i]);
         slots.push(b, sweep, cell, &raw);
     }
 

@@ -129,7 +129,7 @@ fn radar_slots_equal_pushing_each_slot_in_order() {
         for (bi, f) in batch.iter().enumerate() {
             for (slot, &j) in f.radar.index.data.iter().enumerate() {
                 if j >= 0 {
-                    want.push_flat(bi, slot, k, &f.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM]);
+                    want.push_flat(bi, slot, k, f.radar.features.data[slot * RADAR_FEATURE_DIM..(slot + 1) * RADAR_FEATURE_DIM].try_into().unwrap());
                 }
             }
         }

@@ -425,7 +425,7 @@ mod tests {
             // burn's module on the same slots, as the runtime's input builder gives them.
             let mut slots = RadarSlots::new(1, 3, h, w);
             for (m, p) in pairs.iter().enumerate() {
-                for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(7)) {
+                for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
                     slots.push(0, m, cell as usize, f);
                 }
             }
@@ -523,7 +523,7 @@ mod tests {
         assert!(slot_count > 500 && graph.pairs.iter().all(|p| !p.is_empty()), "{slot_count} slots");
         let mut slots = RadarSlots::new(1, 3, h, w);
         for (m, p) in graph.pairs.iter().enumerate() {
-            for (&cell, f) in p.cell.iter().zip(p.features.chunks_exact(7)) {
+            for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
                 slots.push(0, m, cell as usize, f);
             }
         }

@@ -147,8 +147,7 @@ pub fn expand_batch(samples: &[&CompactSample], mirror: &[bool], no_map: &[bool]
         for (k, s) in samples.iter().enumerate() {
             let Some(pairs) = s.radar_pairs() else { continue };
             for (sweep, p) in pairs.iter().enumerate() {
-                for (q, &cell) in p.cell.iter().enumerate() {
-                    let f = &p.features[q * RADAR_FEATURE_DIM..(q + 1) * RADAR_FEATURE_DIM];
+                for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<RADAR_FEATURE_DIM>().0) {
                     if mirror[k] {
                         // Features x, y, RCS, v_x, v_y, dx, dy: the lateral ones negated.
                         let g = [f[0], -f[1], f[2], f[3], -f[4], f[5], -f[6]];
