@@ -187,17 +187,14 @@ pub fn run(args: Args) {
             format!("cls {:.3} reg {:.3} traj {:.2} total {:.2}", avg[0], avg[1], avg[2], avg[3])
         });
     };
-    let r = match &source {
-        Some(src) => {
-            let mut message = |m: &str| {
-                // Skipped-scene warnings must show without a terminal too (a hidden bar prints nothing).
-                if pb.is_hidden() { eprintln!("{m}") } else { pb.println(m) }
-                last_step.set(std::time::Instant::now());
-            };
-            liranet_tools::train::run::train_on(&recipe, Some(src), &workers, &out, &mut progress, &mut message)
-        }
-        None => liranet_tools::train::run::train_on(&recipe, None, &workers, &out, &mut progress, &mut |m| pb.println(m)),
+    // Each message (simulating or reading the scenes, anchors) restarts the step clock: a step's
+    // time is the step's, not the data's preparation before it.
+    let mut message = |m: &str| {
+        // Skipped-scene warnings must show without a terminal too (a hidden bar prints nothing).
+        if pb.is_hidden() { eprintln!("{m}") } else { pb.println(m) }
+        last_step.set(std::time::Instant::now());
     };
+    let r = liranet_tools::train::run::train_on(&recipe, source.as_ref(), &workers, &out, &mut progress, &mut message);
     pb.finish();
     if !step_times.is_empty() {
         // The first step includes the last phase's tail (anchors, optimiser set-up): the median.
