@@ -45,7 +45,7 @@ impl CompactSample {
         let lidar_on = l.data.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect();
         let g = &s.inputs.radar;
         let (mut radar_points, mut radar_sweep_len) = (Vec::new(), Vec::new());
-        if g.has_dense() && g.sweeps() > 0 {
+        if g.sweeps() > 0 {
             radar_sweep_len = vec![0u32; g.sweeps()];
             for (i, &sweep) in g.point_sweep.data.iter().enumerate() {
                 let sweep = sweep as usize;
