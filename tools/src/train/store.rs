@@ -322,7 +322,18 @@ mod tests {
                 let sign = if [1, 4, 6].contains(&k) { -1.0 } else { 1.0 };
                 assert!((col(&fp, k) - sign * col(&fm, k)).abs() < 1e-3 * (1.0 + col(&fp, k).abs()), "feature {k}");
             }
+            // Slot for slot: the same active cell of the same sweep, its lateral features negated.
+            let ints = |t: &Tensor<1, Int>| t.clone().into_data().iter::<i64>().collect::<Vec<_>>();
+            assert_eq!(ints(&p.cell), ints(&m.cell));
+            for (a, b) in fp.chunks_exact(7).zip(fm.chunks_exact(7)) {
+                assert_eq!([a[0], -a[1], a[2], a[3], -a[4], a[5], -a[6]], b);
+            }
         }
+        // Each active cell is the plain one's with its row reversed (one frame: flat = row · Wr + col).
+        let ints = |t: &Option<Tensor<1, Int>>| t.clone().unwrap().into_data().iter::<i64>().collect::<Vec<_>>();
+        let (hr, wr) = (rp.height as i64, rp.width as i64);
+        let want: Vec<i64> = ints(&rp.cells).iter().map(|&f| (hr - 1 - f / wr) * wr + f % wr).collect();
+        assert_eq!(ints(&rm.cells), want);
     }
 
     /// Map dropout: the flagged sample's map is all zeros, the other sample's map and every
