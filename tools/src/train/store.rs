@@ -1,6 +1,6 @@
 //! Compact in-memory training samples: lidar occupancy as the list of occupied cells, the radar
 //! as its motion-compensated points only (the graph is rebuilt from them, by the runtime's own
-//! `build_graph_in`, when a batch is expanded), the map quantised to u8 — about 0.6 MB a sample
+//! `build_graph_in`, when a batch is expanded), the map quantised to u8 — about 0.2 MB a sample
 //! instead of 7 MB — expanded into dense batches on demand.
 
 use std::sync::Arc;
