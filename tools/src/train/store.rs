@@ -26,10 +26,10 @@ pub struct CompactSample {
     pub labels: FrameLabels,
     lidar_shape: [usize; 3],
     lidar_on: Vec<u32>,
-    /// The graph's points, sweep after sweep (x, y, RCS, v_x, v_y), and how many each sweep has;
-    /// no sweeps when the sample has no radar graph (radar off).
-    radar_points: Vec<[f32; RADAR_POINT_DIM]>,
-    radar_sweep_len: Vec<u32>,
+    /// The graph's points by sweep, as the runtime's graph builder takes them (their ages at
+    /// zero: the graph does not read them); no sweeps when the sample has no radar graph (radar
+    /// off).
+    radar_sweeps: Vec<RadarSweepPoints>,
     /// The configuration the graph is rebuilt under (the one that built it).
     cfg: Arc<liranet::Config>,
     map_shape: [usize; 3],
@@ -44,17 +44,17 @@ impl CompactSample {
         let l = &s.inputs.lidar;
         let lidar_on = l.data.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i as u32).collect();
         let g = &s.inputs.radar;
-        let (mut radar_points, mut radar_sweep_len) = (Vec::new(), Vec::new());
-        if g.sweeps() > 0 {
-            radar_sweep_len = vec![0u32; g.sweeps()];
-            for (i, &sweep) in g.point_sweep.data.iter().enumerate() {
-                let sweep = sweep as usize;
-                if sweep >= g.sweeps() || (i > 0 && (sweep as i32) < g.point_sweep.data[i - 1]) {
-                    return Err(format!("sample {}/{}: radar points not stored sweep after sweep", s.seed, s.frame));
-                }
-                radar_sweep_len[sweep] += 1;
-                radar_points.push(g.points.data[i * RADAR_POINT_DIM..(i + 1) * RADAR_POINT_DIM].try_into().unwrap());
+        let mut radar_sweeps: Vec<RadarSweepPoints> = (0..g.sweeps()).map(|_| RadarSweepPoints::default()).collect();
+        for (i, (&sweep, p)) in g.point_sweep.data.iter().zip(g.points.data.as_chunks::<RADAR_POINT_DIM>().0).enumerate() {
+            let sweep = sweep as usize;
+            if sweep >= g.sweeps() || (i > 0 && (sweep as i32) < g.point_sweep.data[i - 1]) {
+                return Err(format!("sample {}/{}: radar points not stored sweep after sweep", s.seed, s.frame));
             }
+            let r = &mut radar_sweeps[sweep];
+            for (col, v) in [&mut r.x, &mut r.y, &mut r.rcs, &mut r.vx, &mut r.vy].into_iter().zip(p) {
+                col.push(*v);
+            }
+            r.age_s.push(0.0);
         }
         let m = &s.inputs.map;
         let c = CompactSample {
@@ -63,8 +63,7 @@ impl CompactSample {
             labels: s.labels.clone(),
             lidar_shape: [l.shape[0], l.shape[1], l.shape[2]],
             lidar_on,
-            radar_points,
-            radar_sweep_len,
+            radar_sweeps,
             cfg: cfg.clone(),
             map_shape: [m.shape[0], m.shape[1], m.shape[2]],
             map_q: m.data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect(),
@@ -79,29 +78,26 @@ impl CompactSample {
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.lidar_on.len() * 4 + self.radar_points.len() * 4 * RADAR_POINT_DIM + self.radar_sweep_len.len() * 4 + self.map_q.len()
+        self.lidar_on.len() * 4 + self.radar_point_count() * 4 * (RADAR_POINT_DIM + 1) + self.map_q.len()
+    }
+
+    /// Radar points held, over all sweeps.
+    fn radar_point_count(&self) -> usize {
+        self.radar_sweeps.iter().map(|s| s.len()).sum()
     }
 
     /// The radar graph's associations rebuilt from the points (None without radar).
     fn radar_pairs(&self) -> Option<Vec<liranet::features::radar::SweepPairs>> {
-        if self.radar_sweep_len.is_empty() {
+        if self.radar_sweeps.is_empty() {
             return None;
         }
-        let mut sweeps = Vec::with_capacity(self.radar_sweep_len.len());
-        let mut o = 0usize;
-        for &n in &self.radar_sweep_len {
-            let pts = &self.radar_points[o..o + n as usize];
-            let col = |k: usize| pts.iter().map(|p| p[k]).collect::<Vec<f32>>();
-            sweeps.push(RadarSweepPoints { x: col(0), y: col(1), rcs: col(2), vx: col(3), vy: col(4), age_s: vec![0.0; pts.len()] });
-            o += n as usize;
-        }
-        Some(build_graph_in(&self.cfg, &sweeps, Vec::new(), Vec::new(), Vec::new(), false).pairs)
+        Some(build_graph_in(&self.cfg, &self.radar_sweeps, Vec::new(), Vec::new(), Vec::new(), false).pairs)
     }
 
     /// The radar grid `(sweeps, rows, columns)`.
     fn radar_grid(&self) -> (usize, usize, usize) {
         let d = self.cfg.dims();
-        (self.radar_sweep_len.len(), d.radar_height, d.radar_width)
+        (self.radar_sweeps.len(), d.radar_height, d.radar_width)
     }
 }
 
@@ -247,11 +243,14 @@ mod tests {
         let s = &data[0];
         let c = compact(s);
         let g = &s.inputs.radar;
-        assert_eq!(c.radar_points.len(), g.points.shape[0]);
-        assert_eq!(c.radar_sweep_len.iter().sum::<u32>() as usize, g.points.shape[0]);
+        assert_eq!(c.radar_sweeps.len(), g.sweeps());
+        assert_eq!(c.radar_point_count(), g.points.shape[0]);
+        // Sweep after sweep, the points as the graph holds them.
+        let held: Vec<f32> = c.radar_sweeps.iter().flat_map(|s| (0..s.len()).flat_map(move |i| [s.x[i], s.y[i], s.rcs[i], s.vx[i], s.vy[i]])).collect();
+        assert_eq!(held, g.points.data);
         let slots: usize = g.pairs.iter().map(|p| p.len()).sum();
         assert!(slots > 4 * g.points.shape[0], "{slots} slots of {} points: the slots are what was saved", g.points.shape[0]);
-        assert_eq!(c.bytes(), c.lidar_on.len() * 4 + g.points.shape[0] * 20 + g.sweeps() * 4 + c.map_q.len());
+        assert_eq!(c.bytes(), c.lidar_on.len() * 4 + g.points.shape[0] * 24 + c.map_q.len());
         let mut other = liranet::Config::compact();
         other.radar.max_distance_cells = Some(2.0);
         let e = CompactSample::new(s, &Arc::new(other)).unwrap_err();
