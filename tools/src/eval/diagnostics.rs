@@ -199,6 +199,55 @@ impl HeadingStats {
     }
 }
 
+/// How much of the along-heading motion beyond constant speed a forecast carries, over the
+/// moving true positives `pairs` whose 3 s truth stays within 1 m of the heading line (straight
+/// tracks: the projection then measures acceleration, not curvature). For each, with `c` the
+/// true centre, `u` the true heading and `v` the labelled speed, the residual of a 3 s point
+/// `p` is `r(p) = (p − c)·u − 3v`: zero for constant speed, `a·t²/2` for a constant
+/// acceleration `a`. Returns `(n, slope of the model's r on the truth's, the same for the oracle
+/// CA predictor, the truth's mean |r|)`, slopes as least-squares cov / var: 1 reads the
+/// acceleration fully, 0 not at all. `None` below 3 vehicles or without spread.
+pub fn acceleration_readout(cfg: &Config, frames: &[FrameRecord], pairs: &[(TruePositive, f64, f64)]) -> Option<(usize, f64, f64, f64)> {
+    let k3 = *whole_second_indices(cfg).last()?;
+    let t3 = (k3 + 1) as f64 * cfg.prediction.step_s;
+    let (mut truth, mut model, mut ca) = (Vec::new(), Vec::new(), Vec::new());
+    for (tp, _, _) in pairs {
+        let f = &frames[tp.frame];
+        let gt = &f.gts[tp.gt];
+        if !gt.moving {
+            continue;
+        }
+        let Some(Some(p_true)) = gt.future.get(k3).copied() else { continue };
+        let Some(wp) = f.dets[tp.det].modes.first().and_then(|m| m.1.get(k3)) else { continue };
+        let Some(p_ca) = oracle(&gt.history, 2, &[t3]).map(|v| v[0]) else { continue };
+        let (c, u) = ([gt.bbox.x, gt.bbox.y], [gt.bbox.yaw.cos(), gt.bbox.yaw.sin()]);
+        let along = |p: [f64; 2]| (p[0] - c[0]) * u[0] + (p[1] - c[1]) * u[1];
+        let across = (p_true[0] - c[0]) * -u[1] + (p_true[1] - c[1]) * u[0];
+        if across.abs() > 1.0 {
+            continue;
+        }
+        let r = |p: [f64; 2]| along(p) - t3 * gt.speed;
+        truth.push(r(p_true));
+        model.push(r([wp[0], wp[1]]));
+        ca.push(r(p_ca));
+    }
+    let n = truth.len();
+    if n < 3 {
+        return None;
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let mt = mean(&truth);
+    let var: f64 = truth.iter().map(|x| (x - mt).powi(2)).sum();
+    if var <= 1e-12 {
+        return None;
+    }
+    let slope = |y: &[f64]| {
+        let my = mean(y);
+        truth.iter().zip(y).map(|(x, y)| (x - mt) * (y - my)).sum::<f64>() / var
+    };
+    Some((n, slope(&model), slope(&ca), truth.iter().map(|x| x.abs()).sum::<f64>() / n as f64))
+}
+
 /// |wrap(a − b)| in degrees.
 pub fn heading_error_deg(a: f64, b: f64) -> f64 {
     crate::sim::world::wrap(a - b).abs().to_degrees()
@@ -383,11 +432,13 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
             md.push_str(&format!("| moving, {what} {label} m/s² | {} | — | {} / {} | {} / {} |\n", cv.n, metres(cv.ade), metres(cv.fde), metres(ca.ade), metres(ca.fde)));
         }
     }
-    let (mut heading_md, mut recall_md, mut roi_md, mut ceiling_md) = (String::new(), String::new(), String::new(), String::new());
+    let (mut heading_md, mut recall_md, mut roi_md, mut ceiling_md, mut readout_md) = (String::new(), String::new(), String::new(), String::new(), String::new());
     for m in models {
-        model_sections(m.0, m.2, m.3, &mut heading_md, &mut recall_md, &mut roi_md, &mut ceiling_md);
+        model_sections(m.0, m.2, m.3, &mut heading_md, &mut recall_md, &mut roi_md, &mut ceiling_md, &mut readout_md);
     }
     md.push_str(&ceiling_md);
+    md.push_str("\n**Acceleration read-out**: on the moving true positives whose 3 s truth stays within 1 m of their heading line, the 3 s displacement along the heading beyond constant speed (`(p − c)·u − 3v`: zero at constant speed, `a·t²/2` at constant acceleration), as a least-squares slope of the forecast's on the truth's — 1 carries the acceleration fully, 0 forecasts constant speed — beside the oracle CA predictor's from the labelled history.\n\n| model | recall | vehicles | truth's mean \\|residual\\| | slope, model | slope, oracle CA |\n|---|---|---|---|---|---|\n");
+    md.push_str(&readout_md);
     md.push_str("\n### Heading of true positives (|Δψ| = |ψ_det − ψ_gt|; flip = |Δψ| > 90°)\n\n");
     md.push_str(&h_heading);
     md.push_str(&heading_md);
@@ -435,7 +486,7 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
 }
 
 /// The heading / recall / ROI tables for one model.
-pub fn model_sections(cfg: &Config, rep: &ModelReport, frames: &[FrameRecord], heading_md: &mut String, recall_md: &mut String, roi_md: &mut String, ceiling_md: &mut String) {
+pub fn model_sections(cfg: &Config, rep: &ModelReport, frames: &[FrameRecord], heading_md: &mut String, recall_md: &mut String, roi_md: &mut String, ceiling_md: &mut String, readout_md: &mut String) {
     let (_, tps, _) = match_all(frames, 0.5);
     for (i, rp) in rep.recall_points.iter().enumerate() {
         let rec = format!("{:.0} %", 100.0 * RECALLS[i]);
@@ -473,6 +524,9 @@ pub fn model_sections(cfg: &Config, rep: &ModelReport, frames: &[FrameRecord], h
         }
         let (m, cv, ca) = (Errors::of(&m), Errors::of(&cv), Errors::of(&ca));
         ceiling_md.push_str(&format!("| {}'s moving TPs at {rec} | {} | {} / {} | {} / {} | {} / {} |\n", rep.label, m.n, metres(m.ade), metres(m.fde), metres(cv.ade), metres(cv.fde), metres(ca.ade), metres(ca.fde)));
+        if let Some((n, sm, sca, r)) = acceleration_readout(cfg, frames, &rp.pairs) {
+            readout_md.push_str(&format!("| {} | {rec} | {n} | {} | **{sm:.2}** | {sca:.2} |\n", rep.label, metres(r)));
+        }
     }
     let thresholds: Vec<(String, Option<f64>)> = rep.recall_points.iter().enumerate().map(|(i, rp)| (format!("{:.0} % thr. ({})", 100.0 * RECALLS[i], rp.threshold.map(|t| format!("{t:.2}")).unwrap_or("not reached".into())), rp.threshold)).chain(std::iter::once(("lowest score (0.02)".to_string(), None))).collect();
     for (name, th) in thresholds {
@@ -579,6 +633,49 @@ mod tests {
         assert_eq!(counts[0].1 * 4, whole);
         assert_eq!(counts[1].1 * 4, whole);
         assert!(bins.iter().all(|(_, [cv, ca])| cv.n == ca.n && (cv.n == 0 || cv.fde.abs() < 1e-9)));
+    }
+
+    #[test]
+    fn the_acceleration_readout_is_one_for_the_truth_and_zero_for_constant_speed() {
+        // The protocol test's moving car given, frame by frame, a constant acceleration of
+        // −2, −1, 0, 1, 2 m/s² over its history and its future (the parked car is left out as
+        // not moving). A forecast of the true future reads it fully (slope 1), one at the true
+        // constant speed not at all (0), the average of both half; the oracle CA is exact on
+        // these tracks (1). The truth's residual at 3 s is a·t²/2 = 4.5·|a| m: mean 4.5·1.2.
+        let cfg = Config::compact();
+        let accels = [-2.0, -1.0, 0.0, 1.0, 2.0];
+        let track = |x0: f64, a: f64, t: f64| [x0 + 10.0 * t + 0.5 * a * t * t, 2.0];
+        let make = |share: f64| {
+            let mut f = frames(10, |_, g| perfect(g));
+            for (k, fr) in f.iter_mut().enumerate() {
+                let a = accels[k % 5];
+                let g = &mut fr.gts[0];
+                assert!(g.moving);
+                let x0 = g.bbox.x;
+                g.history = (0..=10).map(|j| { let tau = -0.05 * (10 - j) as f64; (tau, track(x0, a, tau)) }).collect();
+                g.future = (1..=6).map(|s| Some(track(x0, a, 0.5 * s as f64))).collect();
+                let d = &mut fr.dets[0];
+                for (s, w) in d.modes[0].1.iter_mut().enumerate() {
+                    let t = 0.5 * (s + 1) as f64;
+                    let (truth, cv) = (track(x0, a, t), track(x0, 0.0, t));
+                    w[0] = share * truth[0] + (1.0 - share) * cv[0];
+                    w[1] = 2.0;
+                }
+            }
+            f
+        };
+        for (share, want) in [(1.0, 1.0), (0.0, 0.0), (0.5, 0.5)] {
+            let f = make(share);
+            let rep = report("m", &cfg, &f);
+            let rp = &rep.recall_points[0];
+            let (n, sm, sca, r) = acceleration_readout(&cfg, &f, &rp.pairs).unwrap();
+            assert_eq!(n, rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving).count());
+            assert!(n >= 5, "{n}");
+            assert!((sm - want).abs() < 1e-9, "share {share}: slope {sm}");
+            assert!((sca - 1.0).abs() < 1e-9, "oracle CA slope {sca}");
+            let mean_abs = rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving).map(|(tp, _, _)| 4.5 * accels[tp.frame % 5].abs()).sum::<f64>() / n as f64;
+            assert!((r - mean_abs).abs() < 1e-9, "{r} vs {mean_abs}");
+        }
     }
 
     #[test]
