@@ -6,7 +6,9 @@
 //!   polynomial of degree 1 (CV) or 2 (CA) in τ ≤ 0 through the history points, and the forecast
 //!   `p(t) = p_now + f(t) − f(0)`; evaluated with eq. 2 (t = 0, 1, 2, 3 s) on the ground-truth
 //!   vehicles the protocol evaluates (all, and moving), and on the model's moving true positives
-//!   beside the model's own error.
+//!   beside the model's own error; and the **acceleration read-out**: how much of the
+//!   along-heading displacement beyond constant speed the model's 3 s forecast carries (a
+//!   least-squares slope on the truth's; [`acceleration_readout`]).
 //! - **Heading**: |Δψ| = |wrap(ψ_det − ψ_gt)| of true positives (moving and static), histogram and
 //!   flip rate (|Δψ| > 90°), with the FDE of flipped and unflipped moving true positives.
 //! - **ROIs**: FDE of the trajectory header on ROIs at the ground-truth boxes against the
