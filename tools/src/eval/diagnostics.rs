@@ -208,15 +208,16 @@ impl HeadingStats {
 /// `p` is `r(p) = (p − c)·u − 3v`: zero for constant speed, `a·t²/2` for a constant
 /// acceleration `a`. Returns `(n, slope of the model's r on the truth's, the same for the oracle
 /// CA predictor, the truth's mean |r|)`, slopes as least-squares cov / var: 1 reads the
-/// acceleration fully, 0 not at all. `None` below 3 vehicles or without spread.
-pub fn acceleration_readout(cfg: &Config, frames: &[FrameRecord], pairs: &[(TruePositive, f64, f64)]) -> Option<(usize, f64, f64, f64)> {
+/// acceleration fully, 0 not at all. With `history_band` `(lo, hi)`: only the vehicles whose
+/// history-mean |a| lies in `[lo, hi)`. `None` below 3 vehicles or without spread.
+pub fn acceleration_readout(cfg: &Config, frames: &[FrameRecord], pairs: &[(TruePositive, f64, f64)], history_band: Option<(f64, f64)>) -> Option<(usize, f64, f64, f64)> {
     let k3 = *whole_second_indices(cfg).last()?;
     let t3 = (k3 + 1) as f64 * cfg.prediction.step_s;
     let (mut truth, mut model, mut ca) = (Vec::new(), Vec::new(), Vec::new());
     for (tp, _, _) in pairs {
         let f = &frames[tp.frame];
         let gt = &f.gts[tp.gt];
-        if !gt.moving {
+        if !gt.moving || history_band.is_some_and(|(lo, hi)| !(lo..hi).contains(&gt.accel_history_mean.abs())) {
             continue;
         }
         let Some(Some(p_true)) = gt.future.get(k3).copied() else { continue };
@@ -439,7 +440,7 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
         model_sections(m.0, m.2, m.3, &mut heading_md, &mut recall_md, &mut roi_md, &mut ceiling_md, &mut readout_md);
     }
     md.push_str(&ceiling_md);
-    md.push_str("\n**Acceleration read-out**: on the moving true positives whose 3 s truth stays within 1 m of their heading line, the 3 s displacement along the heading beyond constant speed (`(p − c)·u − 3v`: zero at constant speed, `a·t²/2` at constant acceleration), as a least-squares slope of the forecast's on the truth's — 1 carries the acceleration fully, 0 forecasts constant speed — beside the oracle CA predictor's from the labelled history.\n\n| model | recall | vehicles | truth's mean \\|residual\\| | slope, model | slope, oracle CA |\n|---|---|---|---|---|---|\n");
+    md.push_str("\n**Acceleration read-out**: on the moving true positives whose 3 s truth stays within 1 m of their heading line, the 3 s displacement along the heading beyond constant speed (`(p − c)·u − 3v`: zero at constant speed, `a·t²/2` at constant acceleration), as a least-squares slope of the forecast's on the truth's — 1 carries the acceleration fully, 0 forecasts constant speed — beside the oracle CA predictor's from the labelled history.\n\n| model | recall | vehicles | n | truth's mean \\|residual\\| | slope, model | slope, oracle CA |\n|---|---|---|---|---|---|---|\n");
     md.push_str(&readout_md);
     md.push_str("\n### Heading of true positives (|Δψ| = |ψ_det − ψ_gt|; flip = |Δψ| > 90°)\n\n");
     md.push_str(&h_heading);
@@ -526,8 +527,10 @@ pub fn model_sections(cfg: &Config, rep: &ModelReport, frames: &[FrameRecord], h
         }
         let (m, cv, ca) = (Errors::of(&m), Errors::of(&cv), Errors::of(&ca));
         ceiling_md.push_str(&format!("| {}'s moving TPs at {rec} | {} | {} / {} | {} / {} | {} / {} |\n", rep.label, m.n, metres(m.ade), metres(m.fde), metres(cv.ade), metres(cv.fde), metres(ca.ade), metres(ca.fde)));
-        if let Some((n, sm, sca, r)) = acceleration_readout(cfg, frames, &rp.pairs) {
-            readout_md.push_str(&format!("| {} | {rec} | {n} | {} | **{sm:.2}** | {sca:.2} |\n", rep.label, metres(r)));
+        for (band, name) in [(None, "all"), (Some((1.0, 3.0)), "history-mean \\|a\\| 1–3 m/s²")] {
+            if let Some((n, sm, sca, r)) = acceleration_readout(cfg, frames, &rp.pairs, band) {
+                readout_md.push_str(&format!("| {} | {rec} | {name} | {n} | {} | **{sm:.2}** | {sca:.2} |\n", rep.label, metres(r)));
+            }
         }
     }
     let thresholds: Vec<(String, Option<f64>)> = rep.recall_points.iter().enumerate().map(|(i, rp)| (format!("{:.0} % thr. ({})", 100.0 * RECALLS[i], rp.threshold.map(|t| format!("{t:.2}")).unwrap_or("not reached".into())), rp.threshold)).chain(std::iter::once(("lowest score (0.02)".to_string(), None))).collect();
@@ -670,7 +673,7 @@ mod tests {
             let f = make(share);
             let rep = report("m", &cfg, &f);
             let rp = &rep.recall_points[0];
-            let (n, sm, sca, r) = acceleration_readout(&cfg, &f, &rp.pairs).unwrap();
+            let (n, sm, sca, r) = acceleration_readout(&cfg, &f, &rp.pairs, None).unwrap();
             assert_eq!(n, rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving).count());
             assert!(n >= 5, "{n}");
             assert!((sm - want).abs() < 1e-9, "share {share}: slope {sm}");
@@ -678,6 +681,18 @@ mod tests {
             let mean_abs = rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving).map(|(tp, _, _)| 4.5 * accels[tp.frame % 5].abs()).sum::<f64>() / n as f64;
             assert!((r - mean_abs).abs() < 1e-9, "{r} vs {mean_abs}");
         }
+        // The band keeps the vehicles by their history-mean |a| (set here from the frame's a):
+        // 1–3 m/s² keeps the ±1 and ±2 frames, 4 of every 5; the slopes are unchanged.
+        let mut f = make(1.0);
+        for (k, fr) in f.iter_mut().enumerate() {
+            fr.gts[0].accel_history_mean = accels[k % 5];
+        }
+        let rp = report("m", &cfg, &f).recall_points[0].clone();
+        let all = acceleration_readout(&cfg, &f, &rp.pairs, None).unwrap();
+        let band = acceleration_readout(&cfg, &f, &rp.pairs, Some((1.0, 3.0))).unwrap();
+        let want = rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving && tp.frame % 5 != 2).count();
+        assert_eq!(band.0, want);
+        assert!(band.0 < all.0 && (band.1 - 1.0).abs() < 1e-9 && (band.2 - 1.0).abs() < 1e-9);
     }
 
     #[test]
