@@ -211,8 +211,7 @@ impl HeadingStats {
 /// acceleration fully, 0 not at all. With `history_band` `(lo, hi)`: only the vehicles whose
 /// history-mean |a| lies in `[lo, hi)`. `None` below 3 vehicles or without spread.
 pub fn acceleration_readout(cfg: &Config, frames: &[FrameRecord], pairs: &[(TruePositive, f64, f64)], history_band: Option<(f64, f64)>) -> Option<(usize, f64, f64, f64)> {
-    let k3 = *whole_second_indices(cfg).last()?;
-    let t3 = (k3 + 1) as f64 * cfg.prediction.step_s;
+    let (k3, t3) = (*whole_second_indices(cfg).last()?, *eq2_times(cfg).last()?);
     let (mut truth, mut model, mut ca) = (Vec::new(), Vec::new(), Vec::new());
     for (tp, _, _) in pairs {
         let f = &frames[tp.frame];
