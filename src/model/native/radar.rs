@@ -69,9 +69,61 @@ fn grow(v: &mut Vec<f32>, len: usize) {
 /// Slots per product (a band's run of one sweep in pieces of at most this many).
 const SLOTS_PER_CHUNK: usize = 512;
 
-/// Radar-grid rows per parallel task (4 × 100 cells on the compact preset: some 25 tasks, so
-/// that two threads stay even where the radar points crowd a few rows).
-const ROWS_PER_BAND: usize = 4;
+/// Parallel tasks per thread of the pool: the bands of radar-grid rows are cut to carry about
+/// equal work (see [`bands`]), several a thread so that one slowed by the host is made up by
+/// the others.
+const BANDS_PER_THREAD: usize = 6;
+
+/// A slot's work against a cell's in [`bands`]' weights: a slot is its hidden row and a
+/// `[H, T]` product (~1 100 multiply-adds on the shipped widths), a cell without slots the copy
+/// of its background (R floats), a few tens of times less.
+const SLOT_WEIGHT: usize = 32;
+
+/// The module's parallel tasks: `n` bands of whole radar-grid rows `(first, end)` covering the
+/// `h` rows in order, cut so that each carries about the same work — its slots (over every
+/// sweep) weighted [`SLOT_WEIGHT`] times its cells. The radar points crowd the rows the road
+/// crosses, so equal row counts (as before: 4 rows a band) left most of the slots to a few
+/// bands and one thread (the module took 0.43–0.48 ms on two threads against 0.51–0.54 on one,
+/// BENCHMARKS.md). At most `n` bands, each of one row or more; fewer when the grid has fewer
+/// rows or the work does not spread over `n`.
+fn bands(pairs: &[SweepPairs], h: usize, w: usize, n: usize) -> Vec<(usize, usize)> {
+    // Work before each row boundary: the slots before it (each sweep's cells are sorted) and
+    // the cells.
+    let before = |row: usize| -> usize {
+        let cell = row * w;
+        pairs.iter().map(|p| p.cell.partition_point(|&c| (c as usize) < cell)).sum::<usize>() * SLOT_WEIGHT + cell
+    };
+    let total = before(h);
+    let n = n.clamp(1, h.max(1));
+    let mut out = Vec::with_capacity(n);
+    let mut first = 0;
+    for k in 1..n {
+        let target = total * k / n;
+        // The first boundary past `first` with at least `target` before it (`before` grows
+        // with the row).
+        let (mut lo, mut hi) = (first + 1, h);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if before(mid) >= target {
+                hi = mid;
+            } else {
+                lo = mid + 1;
+            }
+        }
+        // Or the boundary before it, when that one is nearer the target.
+        if lo > first + 1 && target - before(lo - 1) < before(lo) - target {
+            lo -= 1;
+        }
+        if lo < h {
+            out.push((first, lo));
+            first = lo;
+        }
+    }
+    if first < h {
+        out.push((first, h));
+    }
+    out
+}
 
 /// The radar module's weights in the native layout (burn's `[in, out]` linears as they are).
 #[derive(Debug, Clone)]
@@ -239,13 +291,20 @@ impl NativeRadar {
         mark("radar_module", "points");
         let per_point_ref = &per_point;
         let mut out = self.pool.act(h, w, r);
-        let band_len = ROWS_PER_BAND * w.max(1);
-        // Each band of grid rows on its own: its background, then its cells with slots.
-        out.data.par_chunks_mut(band_len * r).enumerate().for_each(|(bi, dst)| {
+        // Bands of grid rows of about equal work, each on its own: its background, then its
+        // cells with slots.
+        let mut tasks = Vec::new();
+        let mut rest: &mut [f32] = &mut out.data;
+        for (first, end) in bands(pairs, h, w, BANDS_PER_THREAD * rayon::current_num_threads()) {
+            let (dst, tail) = rest.split_at_mut((end - first) * w * r);
+            tasks.push((first * w, dst));
+            rest = tail;
+        }
+        tasks.into_par_iter().for_each(|(p0, dst)| {
             for px in dst.chunks_exact_mut(r) {
                 super::conv::copy_run(px, &self.background);
             }
-            let (p0, p1) = (bi * band_len, bi * band_len + dst.len() / r);
+            let p1 = p0 + dst.len() / r;
             with_thread_kept(&SCRATCH, |s| {
                 let Scratch { slots, local, cells, pre, rows, at } = s;
                 // Each sweep's slots in this band: a run of its (cell-ordered) slots.
@@ -364,6 +423,34 @@ impl NativeRadar {
 mod tests {
     use super::*;
     use crate::features::Tensor as Raster;
+
+    fn sweep_of_cells(cell: Vec<u32>) -> SweepPairs {
+        let n = cell.len();
+        SweepPairs { cell, point: vec![0; n], features: vec![0.0; n * RADAR_FEATURE_DIM] }
+    }
+
+    #[test]
+    fn bands_split_the_work_not_the_rows() {
+        // 10 rows of 4 cells; rows 2 and 3 hold 4 slots each (one sweep), every other row none.
+        // Work before boundary b: 32 per slot before it plus 4 per row: before(3) = 4·32 + 12 =
+        // 140, before(4) = 8·32 + 16 = 272, total before(10) = 296, half of it 148. The nearer
+        // boundary to 148 is row 3 (8 off, against 124): rows 0–2 and 3–9, four slots each.
+        let pairs = vec![sweep_of_cells((8..16).collect())];
+        assert_eq!(bands(&pairs, 10, 4, 2), vec![(0, 3), (3, 10)]);
+        // The same slots over two sweeps count alike.
+        let two = vec![sweep_of_cells(vec![8, 9, 12, 13]), sweep_of_cells(vec![10, 11, 14, 15])];
+        assert_eq!(bands(&two, 10, 4, 2), vec![(0, 3), (3, 10)]);
+        // Without slots the cells alone: four bands of 10 rows split at 2.5 / 5 / 7.5 rows' work
+        // (10 / 20 / 30 of 40), at the nearer boundary of each (ties to the later one: rows 3, 5, 8).
+        assert_eq!(bands(&[sweep_of_cells(Vec::new())], 10, 4, 4), vec![(0, 3), (3, 5), (5, 8), (8, 10)]);
+        // Every band one row or more, in order, covering every row; never more bands than rows.
+        for n in 1..14 {
+            let b = bands(&pairs, 10, 4, n);
+            assert!(b.len() <= n.min(10) && b[0].0 == 0 && b.last().unwrap().1 == 10, "{n}: {b:?}");
+            assert!(b.iter().all(|&(f, e)| e > f) && b.windows(2).all(|x| x[0].1 == x[1].0), "{n}: {b:?}");
+        }
+        assert!(bands(&pairs, 0, 4, 3).is_empty());
+    }
     use crate::model::input::RadarSlots;
     use crate::model::radar::RadarFeaturesConfig;
     use burn::prelude::*;
