@@ -25,7 +25,7 @@
 use liranet::Config;
 
 use super::protocol::{CollectOptions, ModelReport, RECALLS, RecallPoint, collect_scene, match_all};
-use super::records::{FrameRecord, TruePositive, eq2_points, eq2_truth, whole_second_indices};
+use super::records::{FrameRecord, GtRecord, TruePositive, eq2_points, eq2_truth, whole_second_indices};
 use super::metrics::ade_fde;
 use super::plots::{ATTRIBUTES, Attribute};
 use super::stats::{Interval, ci, scene_sums, seeds_of};
@@ -234,20 +234,133 @@ pub fn acceleration_readout(cfg: &Config, frames: &[FrameRecord], pairs: &[(True
         ca.push(r(p_ca));
     }
     let n = truth.len();
-    if n < 3 {
+    let (sm, sca) = (ls_slope(&truth, &model)?, ls_slope(&truth, &ca)?);
+    Some((n, sm, sca, truth.iter().map(|x| x.abs()).sum::<f64>() / n as f64))
+}
+
+/// Margin around a vehicle's box within which a radar point is taken as its own in
+/// [`radar_speed_samples`], m: the ARS408-21's position errors (0.2 m quantisation, range σ up to
+/// 0.4 m, azimuth σ 0.1–1° near the boresight: ~0.7 m across at 40 m; docs/SIMULATOR.md).
+pub const RADAR_BOX_MARGIN_M: f64 = 1.0;
+
+/// Smallest |cos| of the angle between a radar point's ray and the vehicle's heading for
+/// [`radar_speed_samples`]: a Doppler measures the speed times that cosine, so near broadside
+/// the quotient amplifies the measurement's noise and quantisation without bound.
+pub const RADAR_MIN_COS: f64 = 0.7;
+
+/// The labelled centre of `history` ((τ, centre), oldest first, τ ≤ 0) at `tau`, linear
+/// between the two labels around it; `None` before the oldest one or without history.
+fn centre_at(history: &[(f64, [f64; 2])], tau: f64) -> Option<[f64; 2]> {
+    let (&(t0, c0), rest) = history.split_first()?;
+    if tau < t0 - 1e-9 {
+        return None;
+    }
+    let mut prev = (t0, c0);
+    for &(t, c) in rest {
+        if tau <= t {
+            let w = if t > prev.0 { (tau - prev.0) / (t - prev.0) } else { 1.0 };
+            return Some([prev.1[0] + w * (c[0] - prev.1[0]), prev.1[1] + w * (c[1] - prev.1[1])]);
+        }
+        prev = (t, c);
+    }
+    Some(prev.1)
+}
+
+/// What the radar input tells of each vehicle's speed over the history window: for each of
+/// `gts`, the points of the frame's radar graph (motion-compensated into the reference frame,
+/// each with its ego-compensated radial velocity as the vector `w = v_r · u` along its ray `u`)
+/// that lie within its box grown by [`RADAR_BOX_MARGIN_M`], the box placed where the labels had
+/// it at the centre `τ` of the point's sweep window (sweep m covers ages `[m, m + 1) ·
+/// history / M`) with its current heading `h`. A vehicle moving at speed `s` along `h` gives
+/// `v_r = s (u·h)`, so `s = v_r / (u·h) = |w|² / (w·h)`; points with `|u·h|` below
+/// [`RADAR_MIN_COS`] or `|w|` under 0.3 m/s (no direction to read) are left out. Returns, per
+/// vehicle, its `(τ, s)` samples.
+pub fn radar_speed_samples(cfg: &Config, graph: &liranet::features::radar::RadarGraph, gts: &[GtRecord]) -> Vec<Vec<(f64, f64)>> {
+    let m = cfg.radar.sweeps.max(1);
+    let dr = cfg.radar.history_s / m as f64;
+    let pts = &graph.points.data;
+    let sweep_of = &graph.point_sweep.data;
+    gts.iter()
+        .map(|g| {
+            let (h, l2, w2) = ([g.bbox.yaw.cos(), g.bbox.yaw.sin()], g.bbox.length / 2.0 + RADAR_BOX_MARGIN_M, g.bbox.width / 2.0 + RADAR_BOX_MARGIN_M);
+            // The box's centre per sweep (None where the labels do not reach back that far).
+            let centres: Vec<Option<[f64; 2]>> = (0..m).map(|k| centre_at(&g.history, -(k as f64 + 0.5) * dr)).collect();
+            let mut out = Vec::new();
+            for (i, p) in pts.chunks_exact(liranet::features::radar::RADAR_POINT_DIM).enumerate() {
+                let k = sweep_of[i] as usize;
+                let Some(Some(c)) = centres.get(k) else { continue };
+                let (dx, dy) = (p[0] as f64 - c[0], p[1] as f64 - c[1]);
+                if (dx * h[0] + dy * h[1]).abs() > l2 || (-dx * h[1] + dy * h[0]).abs() > w2 {
+                    continue;
+                }
+                let (wx, wy) = (p[3] as f64, p[4] as f64);
+                let (ww, wh) = (wx * wx + wy * wy, wx * h[0] + wy * h[1]);
+                if ww < 0.09 || wh.abs() < RADAR_MIN_COS * ww.sqrt() {
+                    continue;
+                }
+                out.push((-(k as f64 + 0.5) * dr, ww / wh));
+            }
+            out
+        })
+        .collect()
+}
+
+/// A vehicle's acceleration from its radar speed samples ([`radar_speed_samples`]): the
+/// least-squares slope of speed on τ, m/s². `None` with samples on fewer than two sweeps or over
+/// less than 0.2 s.
+pub fn radar_acceleration(samples: &[(f64, f64)]) -> Option<f64> {
+    let (lo, hi) = samples.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s.0), hi.max(s.0)));
+    if !(hi - lo >= 0.2 - 1e-9) {
+        return None;
+    }
+    let n = samples.len() as f64;
+    let (mt, ms) = (samples.iter().map(|s| s.0).sum::<f64>() / n, samples.iter().map(|s| s.1).sum::<f64>() / n);
+    let var: f64 = samples.iter().map(|s| (s.0 - mt).powi(2)).sum();
+    Some(samples.iter().map(|s| (s.0 - mt) * (s.1 - ms)).sum::<f64>() / var)
+}
+
+/// The least-squares slope of `y` on `x` (cov / var); `None` below 3 points or without spread.
+fn ls_slope(x: &[f64], y: &[f64]) -> Option<f64> {
+    let n = x.len();
+    if n < 3 || y.len() != n {
         return None;
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let mt = mean(&truth);
-    let var: f64 = truth.iter().map(|x| (x - mt).powi(2)).sum();
-    if var <= 1e-12 {
-        return None;
+    let (mx, my) = (mean(x), mean(y));
+    let var: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    (var > 1e-12).then(|| x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum::<f64>() / var)
+}
+
+/// The acceleration read-out of the radar input itself: how much of the 3 s displacement along
+/// the heading beyond constant speed (as in [`acceleration_readout`]) a constant-acceleration
+/// forecast from the truth's speed and the vehicle's **radar** acceleration
+/// ([`radar_acceleration`]) carries — `r = a_radar · t²/2` against the truth's — on the moving
+/// evaluated ground truth whose 3 s truth stays within 1 m of its heading line (with
+/// `history_band`, only those whose history-mean |a| lies in it). Beside it the oracle CA
+/// predictor's slope on the same vehicles. Returns `(vehicles with a radar acceleration,
+/// eligible vehicles, slope radar, slope oracle CA, the truth's mean |r| on the former)`;
+/// `None` below 3 vehicles with a radar acceleration or without spread.
+pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: Option<(f64, f64)>) -> Option<(usize, usize, f64, f64, f64)> {
+    let (k3, t3) = (*whole_second_indices(cfg).last()?, *eq2_times(cfg).last()?);
+    let (mut eligible, mut truth, mut radar, mut ca) = (0, Vec::new(), Vec::new(), Vec::new());
+    for g in frames.iter().flat_map(|f| &f.gts) {
+        if !g.moving || history_band.is_some_and(|(lo, hi)| !(lo..hi).contains(&g.accel_history_mean.abs())) {
+            continue;
+        }
+        let Some(Some(p_true)) = g.future.get(k3).copied() else { continue };
+        let (c, u) = ([g.bbox.x, g.bbox.y], [g.bbox.yaw.cos(), g.bbox.yaw.sin()]);
+        if ((p_true[0] - c[0]) * -u[1] + (p_true[1] - c[1]) * u[0]).abs() > 1.0 {
+            continue;
+        }
+        eligible += 1;
+        let (Some(a), Some(p_ca)) = (radar_acceleration(&g.radar_speeds), oracle(&g.history, 2, &[t3]).map(|v| v[0])) else { continue };
+        let r = |p: [f64; 2]| (p[0] - c[0]) * u[0] + (p[1] - c[1]) * u[1] - t3 * g.speed;
+        truth.push(r(p_true));
+        radar.push(0.5 * a * t3 * t3);
+        ca.push(r(p_ca));
     }
-    let slope = |y: &[f64]| {
-        let my = mean(y);
-        truth.iter().zip(y).map(|(x, y)| (x - mt) * (y - my)).sum::<f64>() / var
-    };
-    Some((n, slope(&model), slope(&ca), truth.iter().map(|x| x.abs()).sum::<f64>() / n as f64))
+    let (sr, sca) = (ls_slope(&truth, &radar)?, ls_slope(&truth, &ca)?);
+    Some((truth.len(), eligible, sr, sca, truth.iter().map(|x| x.abs()).sum::<f64>() / truth.len() as f64))
 }
 
 /// |wrap(a − b)| in degrees.
@@ -441,6 +554,19 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
     md.push_str(&ceiling_md);
     md.push_str("\n**Acceleration read-out**: on the moving true positives whose 3 s truth stays within 1 m of their heading line, the 3 s displacement along the heading beyond constant speed (`(p − c)·u − 3v`: zero at constant speed, `a·t²/2` at constant acceleration), as a least-squares slope of the forecast's on the truth's — 1 carries the acceleration fully, 0 forecasts constant speed — beside the oracle CA predictor's from the labelled history.\n\n| model | recall | vehicles | n | truth's mean \\|residual\\| | slope, model | slope, oracle CA |\n|---|---|---|---|---|---|---|\n");
     md.push_str(&readout_md);
+    // What the radar input itself carries of the same acceleration.
+    let mut radar_md = String::new();
+    for m in models {
+        for (band, name) in [(None, "all"), (Some((1.0, 3.0)), "history-mean \\|a\\| 1–3 m/s²")] {
+            if let Some((n, eligible, sr, sca, r)) = radar_input_readout(m.0, m.3, band) {
+                radar_md.push_str(&format!("| {} | {name} | {eligible} | {n} | {} | **{sr:.2}** | {sca:.2} |\n", m.2.label, metres(r)));
+            }
+        }
+    }
+    if !radar_md.is_empty() {
+        md.push_str(&format!("\n**The radar input's read-out**: the same residual at 3 s for a constant-acceleration forecast from the truth's speed and the acceleration the vehicle's own radar points give — the least-squares slope over the sweeps of their speed along its heading, `|w|² / (w·h)` for a point's radial-velocity vector `w` (rays within {:.0}° of the heading), the points within {RADAR_BOX_MARGIN_M} m of its box where the labels had it at the sweep's time — on the moving evaluated ground truth whose 3 s truth stays within 1 m of its heading line, with radar points on two sweeps or more over ≥ 0.2 s; the inputs are the model's pipeline's. The oracle CA's slope on the same vehicles beside it. A slope near the oracle's: the sensor carries the acceleration the model does not read; near 0: it does not.\n\n| inputs of | vehicles | moving, straight | with a radar acceleration | truth's mean \\|residual\\| | slope, radar CA | slope, oracle CA |\n|---|---|---|---|---|---|---|\n", RADAR_MIN_COS.acos().to_degrees()));
+        md.push_str(&radar_md);
+    }
     md.push_str("\n### Heading of true positives (|Δψ| = |ψ_det − ψ_gt|; flip = |Δψ| > 90°)\n\n");
     md.push_str(&h_heading);
     md.push_str(&heading_md);
@@ -692,6 +818,95 @@ mod tests {
         let want = rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving && tp.frame % 5 != 2).count();
         assert_eq!(band.0, want);
         assert!(band.0 < all.0 && (band.1 - 1.0).abs() < 1e-9 && (band.2 - 1.0).abs() < 1e-9);
+    }
+
+    /// A radar graph of `points` (`[x, y, RCS, v_x, v_y]`, each with its sweep), without pairs.
+    fn radar_graph(points: &[([f32; 5], i32)]) -> liranet::features::radar::RadarGraph {
+        use liranet::features::Tensor;
+        let n = points.len();
+        liranet::features::radar::RadarGraph {
+            points: Tensor { shape: vec![n, 5], data: points.iter().flat_map(|p| p.0).collect() },
+            point_sweep: Tensor { shape: vec![n], data: points.iter().map(|p| p.1).collect() },
+            index: Tensor { shape: vec![0], data: Vec::new() },
+            features: Tensor { shape: vec![0], data: Vec::new() },
+            pairs: Vec::new(),
+            grid: (100, 100),
+            cells_associated: 0,
+        }
+    }
+
+    #[test]
+    fn radar_speed_samples_read_a_vehicles_own_points_where_it_was() {
+        // The protocol test's moving car (made 4.5 × 1.9 m, heading 0) at x = 10 with labels at 10
+        // m/s: x = 5 at τ = −0.5 s, 10 at 0. Compact preset: 5 sweeps over 0.5 s, so sweep k's
+        // centre is τ = −(k + 0.5)·0.1 and the box sits at x = 10 + 10τ there (9.5 for sweep 0,
+        // 5.5 for sweep 4). The parked car has a label at τ = 0 only: no box in any sweep.
+        let cfg = Config::compact();
+        let f = frames(1, |_, g| perfect(g));
+        let mut gts = f[0].gts.clone();
+        gts[0].bbox.x = 10.0;
+        gts[0].bbox.y = 0.0;
+        (gts[0].bbox.length, gts[0].bbox.width) = (4.5, 1.9);
+        gts[0].history = vec![(-0.5, [5.0, 0.0]), (0.0, [10.0, 0.0])];
+        let (c30, s30, c60, s60) = (30f32.to_radians().cos(), 30f32.to_radians().sin(), 0.5f32, 60f32.to_radians().sin());
+        let g = radar_graph(&[
+            // Sweep 0, 1 m ahead of the box centre, a ray 30° off the heading: v_r = 10·cos 30°,
+            // w = v_r·u = (7.5, 4.33); |w|²/(w·h) = 75 / 7.5 = 10 m/s.
+            ([10.5, 0.4, 5.0, 10.0 * c30 * c30, 10.0 * c30 * s30], 0),
+            // Sweep 0, 2.0 m to the side: past half the width plus the margin (0.95 + 1.0).
+            ([9.5, 2.0, 5.0, 10.0, 0.0], 0),
+            // Sweep 0, a ray 60° off the heading: |cos| 0.5 < 0.7, left out.
+            ([9.5, 0.0, 5.0, 10.0 * c60 * c60, 10.0 * c60 * s60], 0),
+            // Sweep 0, |w| = 0.2 m/s: no direction to read.
+            ([10.0, 0.0, 5.0, 0.2, 0.0], 0),
+            // Sweep 4 (τ = −0.45, box at x = 5.5), along the heading at 9 m/s.
+            ([5.5, -0.5, 5.0, 9.0, 0.0], 4),
+            // Sweep 4 at the car's current place: 4 m ahead of where its box was then (> 2.25 + 1).
+            ([9.5, 0.0, 5.0, 10.0, 0.0], 4),
+        ]);
+        let s = radar_speed_samples(&cfg, &g, &gts);
+        assert_eq!(s.len(), 2);
+        assert!(s[1].is_empty(), "{:?}", s[1]);
+        assert_eq!(s[0].len(), 2, "{:?}", s[0]);
+        assert!((s[0][0].0 + 0.05).abs() < 1e-9 && (s[0][0].1 - 10.0).abs() < 1e-4, "{:?}", s[0]);
+        assert!((s[0][1].0 + 0.45).abs() < 1e-9 && (s[0][1].1 - 9.0).abs() < 1e-6, "{:?}", s[0]);
+        // From 9 to 10 m/s over the 0.4 s between the two sweeps' centres: 2.5 m/s².
+        assert!((radar_acceleration(&s[0]).unwrap() - 2.5).abs() < 1e-3);
+        // Two adjacent sweeps (0.1 s apart) or one: no acceleration.
+        assert_eq!(radar_acceleration(&[(-0.05, 10.0), (-0.15, 9.0)]), None);
+        assert_eq!(radar_acceleration(&[(-0.05, 10.0), (-0.05, 9.0)]), None);
+        assert_eq!(radar_acceleration(&[]), None);
+    }
+
+    #[test]
+    fn the_radar_input_readout_is_one_for_exact_doppler_and_zero_for_constant() {
+        // The acceleration read-out's tracks (a = −2, −1, 0, 1, 2 m/s² frame by frame, 10 m/s
+        // now), with radar speed samples 10 + a·τ on three sweeps: the radar's acceleration is
+        // the truth's (slope 1); samples at a constant 10 m/s read none (0). The oracle CA is
+        // exact (1). Frames whose samples span under 0.2 s count as eligible, not read.
+        let cfg = Config::compact();
+        let accels = [-2.0, -1.0, 0.0, 1.0, 2.0];
+        let track = |x0: f64, a: f64, t: f64| [x0 + 10.0 * t + 0.5 * a * t * t, 2.0];
+        let make = |exact: bool| {
+            let mut f = frames(10, |_, g| perfect(g));
+            for (k, fr) in f.iter_mut().enumerate() {
+                let a = accels[k % 5];
+                let g = &mut fr.gts[0];
+                let x0 = g.bbox.x;
+                g.history = (0..=10).map(|j| { let tau = -0.05 * (10 - j) as f64; (tau, track(x0, a, tau)) }).collect();
+                g.future = (1..=6).map(|s| Some(track(x0, a, 0.5 * s as f64))).collect();
+                let taus: &[f64] = if k == 9 { &[-0.05, -0.15] } else { &[-0.05, -0.25, -0.45] };
+                g.radar_speeds = taus.iter().map(|&t| (t, if exact { 10.0 + a * t } else { 10.0 })).collect();
+            }
+            f
+        };
+        let (n, eligible, sr, sca, r) = radar_input_readout(&cfg, &make(true), None).unwrap();
+        assert_eq!((n, eligible), (9, 10));
+        assert!((sr - 1.0).abs() < 1e-9 && (sca - 1.0).abs() < 1e-9, "{sr} {sca}");
+        // Frames 0–8: |a| = 2, 1, 0, 1, 2, 2, 1, 0, 1 → residuals 4.5·|a|, mean 4.5 · 10 / 9.
+        assert!((r - 5.0).abs() < 1e-9, "{r}");
+        let (_, _, sr0, sca0, _) = radar_input_readout(&cfg, &make(false), None).unwrap();
+        assert!(sr0.abs() < 1e-12 && (sca0 - 1.0).abs() < 1e-9, "{sr0} {sca0}");
     }
 
     #[test]

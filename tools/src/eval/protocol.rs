@@ -168,6 +168,7 @@ pub fn ground_truth_at(cfg: &Config, labels: &[FrameLabels], i: usize) -> Vec<Gt
                 distance: c[0].hypot(c[1]),
                 history,
                 roi_prediction: None,
+                radar_speeds: Vec::new(),
             })
         })
         .collect()
@@ -198,9 +199,18 @@ pub fn gt_roi_predictions(p: &Pipeline, net: &(LiRaNet, LiRaNetConfig), device: 
     if gts.is_empty() {
         return Ok(Vec::new());
     }
-    let cfg = p.config();
     let inputs = p.inputs(t_us).map_err(|e| e.to_string())?;
-    let batch = liranet::model::input::batch(&[&inputs], device);
+    let preds = gt_roi_predictions_on(p.config(), &inputs, net, device, gts);
+    p.recycle(inputs);
+    preds
+}
+
+/// [`gt_roi_predictions`] on the frame's inputs as [`Pipeline::inputs`] gave them.
+fn gt_roi_predictions_on(cfg: &Config, inputs: &liranet::features::BevInputs, net: &(LiRaNet, LiRaNetConfig), device: &burn::prelude::Device, gts: &[GtRecord]) -> Result<Vec<Vec<[f64; 4]>>, String> {
+    if gts.is_empty() {
+        return Ok(Vec::new());
+    }
+    let batch = liranet::model::input::batch(&[inputs], device);
     let (det, feats) = net.0.forward(batch.lidar, batch.radar.as_ref(), batch.map);
     let [_, _, h, w] = det.dims();
     let res = 2.0 * cfg.lidar.resolution_m;
@@ -208,7 +218,6 @@ pub fn gt_roi_predictions(p: &Pipeline, net: &(LiRaNet, LiRaNetConfig), device: 
     let rois: Vec<Roi> = gts.iter().map(|g| Roi { batch: 0, x: g.bbox.x, y: g.bbox.y, yaw: g.bbox.yaw }).collect();
     let traj = net.0.trajectories(feats, extent, &rois);
     let (wp, logits) = (host(traj.waypoints)?, host(traj.mode_logits)?);
-    p.recycle(inputs);
     let boxes: Vec<(BevBox, f64)> = gts.iter().map(|g| (g.bbox, 1.0)).collect();
     let dets = decode_trajectories(&boxes, &wp, &logits, net.1.modes, net.1.waypoints, cfg.prediction.step_s, net.1.scale_calibration.unwrap_or([1.0, 1.0]));
     Ok(dets.iter().map(|d| d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect()).unwrap_or_default()).collect())
@@ -234,9 +243,15 @@ fn frame_record(cfg: &Config, p: &Pipeline, net: &GtRoiNet, seed: u64, labels: &
     let l = &labels[i];
     let mut gts = ground_truth_at(cfg, labels, i);
     if let Some((net, device)) = net {
-        let preds = gt_roi_predictions(p, net, device, l.t_us, &gts)?;
-        for (g, pred) in gts.iter_mut().zip(preds) {
+        // One set of inputs for both diagnostics: the header on ground-truth ROIs, and what the
+        // radar graph tells of each vehicle's speed over the sweeps.
+        let inputs = p.inputs(l.t_us).map_err(|e| e.to_string())?;
+        let preds = gt_roi_predictions_on(p.config(), &inputs, net, device, &gts);
+        let speeds = super::diagnostics::radar_speed_samples(p.config(), &inputs.radar, &gts);
+        p.recycle(inputs);
+        for ((g, pred), sp) in gts.iter_mut().zip(preds?).zip(speeds) {
             g.roi_prediction = Some(pred);
+            g.radar_speeds = sp;
         }
     }
     let dets = out
@@ -535,6 +550,7 @@ pub(crate) mod tests {
                     distance: x0.hypot(2.0),
                     history: (0..=10).map(|j| (-0.05 * (10 - j) as f64, [x0 - 10.0 * 0.05 * (10 - j) as f64, 2.0])).collect(),
                     roi_prediction: None,
+                    radar_speeds: Vec::new(),
                 };
                 let parked = GtRecord { id: 2, history: vec![(0.0, [-10.0, -5.0])], bbox: BevBox { x: -10.0, y: -5.0, yaw: 0.5, length: 4.5, width: 1.9 }, future: vec![Some([-10.0, -5.0]); 6], speed: 0.0, moving: false, distance: 125f64.sqrt(), ..moving.clone() };
                 let gts = vec![moving, parked];
@@ -591,7 +607,7 @@ pub(crate) mod tests {
             let fake: Vec<GtRecord> = out
                 .detections
                 .iter()
-                .map(|d| GtRecord { id: 0, bbox: d.bbox, future: vec![], speed: 0.0, accel: 0.0, accel_history_mean: 0.0, moving: false, lidar_points: 1, distance: 0.0, history: vec![], roi_prediction: None })
+                .map(|d| GtRecord { id: 0, bbox: d.bbox, future: vec![], speed: 0.0, accel: 0.0, accel_history_mean: 0.0, moving: false, lidar_points: 1, distance: 0.0, history: vec![], roi_prediction: None, radar_speeds: Vec::new() })
                 .collect();
             let preds = gt_roi_predictions(p, &net, &device, out.t_ref_us, &fake)?;
             for (d, pr) in out.detections.iter().zip(&preds) {

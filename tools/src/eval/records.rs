@@ -37,6 +37,11 @@ pub struct GtRecord {
     /// With `--diagnostics`: the trajectory header's most probable mode on an ROI at this box
     /// (waypoints `[x, y, σx, σy]` at `step, 2·step, …`, reference frame).
     pub roi_prediction: Option<Vec<[f64; 4]>>,
+    /// With `--diagnostics`: the vehicle's own radar points' speed along its heading, one
+    /// `(τ, speed)` per point (τ ≤ 0 the centre of the point's sweep window, s; speed m/s) —
+    /// what the radar input tells of its speed over the history
+    /// ([`super::diagnostics::radar_speed_samples`]); empty otherwise.
+    pub radar_speeds: Vec<(f64, f64)>,
 }
 
 /// One decoded detection.
