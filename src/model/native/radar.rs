@@ -13,7 +13,8 @@
 //! slices of sweeps a cell has no slot in (most of them: a cell has a slot in ~3 of 5 sweeps on
 //! the compact preset).
 //!
-//! The work is split by bands of radar-grid rows, one parallel task each: a sweep's pairs are in
+//! The work is split by bands of radar-grid rows of about equal work ([`bands`]), one parallel
+//! task each: a sweep's pairs are in
 //! cell order, so a band's slots are one run of each sweep's; the band sums its cells'
 //! contributions in a buffer of its own (a few tens of kB, in the core's cache), runs `T2` on
 //! them and writes its own rows of the output, background included. No per-thread sums over

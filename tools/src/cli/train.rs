@@ -82,6 +82,10 @@ pub struct Args {
     /// The first shipped models' network widths (radar g^m 7→8→8, temporal →4→4, 16² ROI).
     #[arg(long)]
     legacy_shape: bool,
+    /// Radar channels into the backbone (the temporal radar MLP's output; default: the default
+    /// shape's 4). Not with --legacy-shape.
+    #[arg(long, conflicts_with = "legacy_shape")]
+    radar_channels: Option<usize>,
     /// Drop frames without any vehicle from the training set (the first recipes did).
     #[arg(long)]
     skip_empty_frames: bool,
@@ -114,7 +118,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, skip_empty_frames, mirror_share, map_dropout, lambda, init, out, nuscenes, ns } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, radar_channels, skip_empty_frames, mirror_share, map_dropout, lambda, init, out, nuscenes, ns } = args;
     let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
@@ -155,7 +159,13 @@ pub fn run(args: Args) {
         map_dropout,
         ..TrainSettings::default()
     };
-    let network = if legacy_shape { liranet_tools::train::run::NetworkShape::legacy() } else { Default::default() };
+    let mut network = if legacy_shape { liranet_tools::train::run::NetworkShape::legacy() } else { liranet_tools::train::run::NetworkShape::default() };
+    if let Some(r) = radar_channels {
+        if r == 0 {
+            fail("--radar-channels must be at least 1 (train the radar-off baseline with --radar-off)");
+        }
+        network.radar_channels = r;
+    }
     let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share, world_size: workers.len().max(1), init: init.as_deref().map(liranet_tools::train::run::InitWeights::of).transpose().unwrap_or_else(|e| fail(e)) };
     std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
     let source = nuscenes.map(|root| liranet_tools::data::nuscenes::replay::Source { root, version, split, skip_bad, radar_compensated, radar_devkit_filters });

@@ -337,10 +337,11 @@ fn ls_slope(x: &[f64], y: &[f64]) -> Option<f64> {
 /// ([`radar_acceleration`]) carries — `r = a_radar · t²/2` against the truth's — on the moving
 /// evaluated ground truth whose 3 s truth stays within 1 m of its heading line (with
 /// `history_band`, only those whose history-mean |a| lies in it). Beside it the oracle CA
-/// predictor's slope on the same vehicles. Returns `(vehicles with a radar acceleration,
-/// eligible vehicles, slope radar, slope oracle CA, the truth's mean |r| on the former)`;
+/// predictor's slope on the same vehicles. A slope says how much of the truth's residual a
+/// forecast carries on average, not how closely: the mean |r_truth − r| says that (for a
+/// constant-speed forecast, r = 0, it is the truth's mean |r|). Returns a [`RadarReadout`];
 /// `None` below 3 vehicles with a radar acceleration or without spread.
-pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: Option<(f64, f64)>) -> Option<(usize, usize, f64, f64, f64)> {
+pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: Option<(f64, f64)>) -> Option<RadarReadout> {
     let (k3, t3) = (*whole_second_indices(cfg).last()?, *eq2_times(cfg).last()?);
     let (mut eligible, mut truth, mut radar, mut ca) = (0, Vec::new(), Vec::new(), Vec::new());
     for g in frames.iter().flat_map(|f| &f.gts) {
@@ -359,8 +360,39 @@ pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: O
         radar.push(0.5 * a * t3 * t3);
         ca.push(r(p_ca));
     }
-    let (sr, sca) = (ls_slope(&truth, &radar)?, ls_slope(&truth, &ca)?);
-    Some((truth.len(), eligible, sr, sca, truth.iter().map(|x| x.abs()).sum::<f64>() / truth.len() as f64))
+    let (slope_radar, slope_oracle) = (ls_slope(&truth, &radar)?, ls_slope(&truth, &ca)?);
+    let mean_abs = |v: &mut dyn Iterator<Item = f64>| {
+        let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x.abs(), n + 1));
+        s / n as f64
+    };
+    Some(RadarReadout {
+        n: truth.len(),
+        eligible,
+        slope_radar,
+        slope_oracle,
+        truth_mean_abs: mean_abs(&mut truth.iter().copied()),
+        radar_mean_abs_error: mean_abs(&mut truth.iter().zip(&radar).map(|(t, r)| t - r)),
+        oracle_mean_abs_error: mean_abs(&mut truth.iter().zip(&ca).map(|(t, r)| t - r)),
+    })
+}
+
+/// [`radar_input_readout`]'s figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RadarReadout {
+    /// Vehicles with a radar acceleration.
+    pub n: usize,
+    /// Moving, straight vehicles with a 3 s truth (with or without one).
+    pub eligible: usize,
+    /// Slope of the radar CA forecast's residual on the truth's.
+    pub slope_radar: f64,
+    /// The same for the oracle CA predictor.
+    pub slope_oracle: f64,
+    /// The truth's mean |residual|, m (a constant-speed forecast's mean error in it).
+    pub truth_mean_abs: f64,
+    /// Mean |truth − radar CA| residual, m.
+    pub radar_mean_abs_error: f64,
+    /// Mean |truth − oracle CA| residual, m.
+    pub oracle_mean_abs_error: f64,
 }
 
 /// |wrap(a − b)| in degrees.
@@ -558,13 +590,23 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
     let mut radar_md = String::new();
     for m in models {
         for (band, name) in [(None, "all"), (Some((1.0, 3.0)), "history-mean \\|a\\| 1–3 m/s²")] {
-            if let Some((n, eligible, sr, sca, r)) = radar_input_readout(m.0, m.3, band) {
-                radar_md.push_str(&format!("| {} | {name} | {eligible} | {n} | {} | **{sr:.2}** | {sca:.2} |\n", m.2.label, metres(r)));
+            if let Some(r) = radar_input_readout(m.0, m.3, band) {
+                radar_md.push_str(&format!(
+                    "| {} | {name} | {} | {} | {} | **{:.2}** | {:.2} | {} | {} |\n",
+                    m.2.label,
+                    r.eligible,
+                    r.n,
+                    metres(r.truth_mean_abs),
+                    r.slope_radar,
+                    r.slope_oracle,
+                    metres(r.radar_mean_abs_error),
+                    metres(r.oracle_mean_abs_error)
+                ));
             }
         }
     }
     if !radar_md.is_empty() {
-        md.push_str(&format!("\n**The radar input's read-out**: the same residual at 3 s for a constant-acceleration forecast from the truth's speed and the acceleration the vehicle's own radar points give — the least-squares slope over the sweeps of their speed along its heading, `|w|² / (w·h)` for a point's radial-velocity vector `w` (rays within {:.0}° of the heading), the points within {RADAR_BOX_MARGIN_M} m of its box where the labels had it at the sweep's time — on the moving evaluated ground truth whose 3 s truth stays within 1 m of its heading line, with radar points on two sweeps or more over ≥ 0.2 s; the inputs are the model's pipeline's. The oracle CA's slope on the same vehicles beside it. A slope near the oracle's: the sensor carries the acceleration the model does not read; near 0: it does not.\n\n| inputs of | vehicles | moving, straight | with a radar acceleration | truth's mean \\|residual\\| | slope, radar CA | slope, oracle CA |\n|---|---|---|---|---|---|---|\n", RADAR_MIN_COS.acos().to_degrees()));
+        md.push_str(&format!("\n**The radar input's read-out**: the same residual at 3 s for a constant-acceleration forecast from the truth's speed and the acceleration the vehicle's own radar points give — the least-squares slope over the sweeps of their speed along its heading, `|w|² / (w·h)` for a point's radial-velocity vector `w` (rays within {:.0}° of the heading), the points within {RADAR_BOX_MARGIN_M} m of its box where the labels had it at the sweep's time — on the moving evaluated ground truth whose 3 s truth stays within 1 m of its heading line, with radar points on two sweeps or more over ≥ 0.2 s; the inputs are the model's pipeline's. The oracle CA's slope on the same vehicles beside it. A slope near the oracle's: the sensor carries the acceleration the model does not read; near 0: it does not. The mean \\|truth − forecast\\| residuals say how closely (a constant-speed forecast's is the truth's mean \\|residual\\|).\n\n| inputs of | vehicles | moving, straight | with a radar acceleration | truth's mean \\|residual\\| | slope, radar CA | slope, oracle CA | mean \\|truth − radar CA\\| | mean \\|truth − oracle CA\\| |\n|---|---|---|---|---|---|---|---|---|\n", RADAR_MIN_COS.acos().to_degrees()));
         md.push_str(&radar_md);
     }
     md.push_str("\n### Heading of true positives (|Δψ| = |ψ_det − ψ_gt|; flip = |Δψ| > 90°)\n\n");
@@ -900,13 +942,17 @@ mod tests {
             }
             f
         };
-        let (n, eligible, sr, sca, r) = radar_input_readout(&cfg, &make(true), None).unwrap();
-        assert_eq!((n, eligible), (9, 10));
-        assert!((sr - 1.0).abs() < 1e-9 && (sca - 1.0).abs() < 1e-9, "{sr} {sca}");
-        // Frames 0–8: |a| = 2, 1, 0, 1, 2, 2, 1, 0, 1 → residuals 4.5·|a|, mean 4.5 · 10 / 9.
-        assert!((r - 5.0).abs() < 1e-9, "{r}");
-        let (_, _, sr0, sca0, _) = radar_input_readout(&cfg, &make(false), None).unwrap();
-        assert!(sr0.abs() < 1e-12 && (sca0 - 1.0).abs() < 1e-9, "{sr0} {sca0}");
+        let r = radar_input_readout(&cfg, &make(true), None).unwrap();
+        assert_eq!((r.n, r.eligible), (9, 10));
+        assert!((r.slope_radar - 1.0).abs() < 1e-9 && (r.slope_oracle - 1.0).abs() < 1e-9, "{r:?}");
+        // Frames 0–8: |a| = 2, 1, 0, 1, 2, 2, 1, 0, 1 → residuals 4.5·|a|, mean 4.5 · 10 / 9;
+        // both forecasts exact.
+        assert!((r.truth_mean_abs - 5.0).abs() < 1e-9, "{r:?}");
+        assert!(r.radar_mean_abs_error < 1e-9 && r.oracle_mean_abs_error < 1e-9, "{r:?}");
+        // Constant speed read from the radar: slope 0, its error the truth's whole residual.
+        let c = radar_input_readout(&cfg, &make(false), None).unwrap();
+        assert!(c.slope_radar.abs() < 1e-12 && (c.slope_oracle - 1.0).abs() < 1e-9, "{c:?}");
+        assert!((c.radar_mean_abs_error - 5.0).abs() < 1e-9, "{c:?}");
     }
 
     #[test]
