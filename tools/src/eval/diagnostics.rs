@@ -807,6 +807,31 @@ mod tests {
         assert!(bins.iter().all(|(_, [cv, ca])| cv.n == ca.n && (cv.n == 0 || cv.fde.abs() < 1e-9)));
     }
 
+    /// The accelerations the read-out tests give the moving car, frame by frame.
+    const ACCELS: [f64; 5] = [-2.0, -1.0, 0.0, 1.0, 2.0];
+
+    /// The car's centre at time `t` from `x0`, at 10 m/s now and a constant `a`.
+    fn track(x0: f64, a: f64, t: f64) -> [f64; 2] {
+        [x0 + 10.0 * t + 0.5 * a * t * t, 2.0]
+    }
+
+    /// The protocol test's 10 frames with the moving car at a constant acceleration
+    /// `ACCELS[k % 5]` over its history (0.5 s at 20 Hz) and its future; `each(k, a, x0,
+    /// frame)` finishes frame k.
+    fn accelerating_frames(each: impl Fn(usize, f64, f64, &mut FrameRecord)) -> Vec<FrameRecord> {
+        let mut f = frames(10, |_, g| perfect(g));
+        for (k, fr) in f.iter_mut().enumerate() {
+            let a = ACCELS[k % 5];
+            let g = &mut fr.gts[0];
+            assert!(g.moving);
+            let x0 = g.bbox.x;
+            g.history = (0..=10).map(|j| { let tau = -0.05 * (10 - j) as f64; (tau, track(x0, a, tau)) }).collect();
+            g.future = (1..=6).map(|s| Some(track(x0, a, 0.5 * s as f64))).collect();
+            each(k, a, x0, fr);
+        }
+        f
+    }
+
     #[test]
     fn the_acceleration_readout_is_one_for_the_truth_and_zero_for_constant_speed() {
         // The protocol test's moving car given, frame by frame, a constant acceleration of
@@ -815,17 +840,9 @@ mod tests {
         // constant speed not at all (0), the average of both half; the oracle CA is exact on
         // these tracks (1). The truth's residual at 3 s is a·t²/2 = 4.5·|a| m: mean 4.5·1.2.
         let cfg = Config::compact();
-        let accels = [-2.0, -1.0, 0.0, 1.0, 2.0];
-        let track = |x0: f64, a: f64, t: f64| [x0 + 10.0 * t + 0.5 * a * t * t, 2.0];
+        let accels = ACCELS;
         let make = |share: f64| {
-            let mut f = frames(10, |_, g| perfect(g));
-            for (k, fr) in f.iter_mut().enumerate() {
-                let a = accels[k % 5];
-                let g = &mut fr.gts[0];
-                assert!(g.moving);
-                let x0 = g.bbox.x;
-                g.history = (0..=10).map(|j| { let tau = -0.05 * (10 - j) as f64; (tau, track(x0, a, tau)) }).collect();
-                g.future = (1..=6).map(|s| Some(track(x0, a, 0.5 * s as f64))).collect();
+            accelerating_frames(|_, a, x0, fr| {
                 let d = &mut fr.dets[0];
                 for (s, w) in d.modes[0].1.iter_mut().enumerate() {
                     let t = 0.5 * (s + 1) as f64;
@@ -833,8 +850,7 @@ mod tests {
                     w[0] = share * truth[0] + (1.0 - share) * cv[0];
                     w[1] = 2.0;
                 }
-            }
-            f
+            })
         };
         for (share, want) in [(1.0, 1.0), (0.0, 0.0), (0.5, 0.5)] {
             let f = make(share);
@@ -927,20 +943,11 @@ mod tests {
         // the truth's (slope 1); samples at a constant 10 m/s read none (0). The oracle CA is
         // exact (1). Frames whose samples span under 0.2 s count as eligible, not read.
         let cfg = Config::compact();
-        let accels = [-2.0, -1.0, 0.0, 1.0, 2.0];
-        let track = |x0: f64, a: f64, t: f64| [x0 + 10.0 * t + 0.5 * a * t * t, 2.0];
         let make = |exact: bool| {
-            let mut f = frames(10, |_, g| perfect(g));
-            for (k, fr) in f.iter_mut().enumerate() {
-                let a = accels[k % 5];
-                let g = &mut fr.gts[0];
-                let x0 = g.bbox.x;
-                g.history = (0..=10).map(|j| { let tau = -0.05 * (10 - j) as f64; (tau, track(x0, a, tau)) }).collect();
-                g.future = (1..=6).map(|s| Some(track(x0, a, 0.5 * s as f64))).collect();
+            accelerating_frames(|k, a, _, fr| {
                 let taus: &[f64] = if k == 9 { &[-0.05, -0.15] } else { &[-0.05, -0.25, -0.45] };
-                g.radar_speeds = taus.iter().map(|&t| (t, if exact { 10.0 + a * t } else { 10.0 })).collect();
-            }
-            f
+                fr.gts[0].radar_speeds = taus.iter().map(|&t| (t, if exact { 10.0 + a * t } else { 10.0 })).collect();
+            })
         };
         let r = radar_input_readout(&cfg, &make(true), None).unwrap();
         assert_eq!((r.n, r.eligible), (9, 10));
