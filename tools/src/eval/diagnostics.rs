@@ -305,18 +305,28 @@ pub fn radar_speed_samples(cfg: &Config, graph: &liranet::features::radar::Radar
         .collect()
 }
 
-/// A vehicle's acceleration from its radar speed samples ([`radar_speed_samples`]): the
-/// least-squares slope of speed on τ, m/s². `None` with samples on fewer than two sweeps or over
-/// less than 0.2 s.
+/// A vehicle's acceleration from its radar speed samples ([`radar_speed_samples`]): per sweep
+/// (samples of equal τ) the median speed — a ghost or a neighbour's point in the box's margin
+/// moves it little — then the least-squares slope of those medians on τ, m/s². `None` with
+/// samples on fewer than two sweeps or over less than 0.2 s.
 pub fn radar_acceleration(samples: &[(f64, f64)]) -> Option<f64> {
-    let (lo, hi) = samples.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s.0), hi.max(s.0)));
-    if !(hi - lo >= 0.2 - 1e-9) {
+    let mut s = samples.to_vec();
+    s.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let medians: Vec<(f64, f64)> = s
+        .chunk_by(|a, b| (a.0 - b.0).abs() < 1e-9)
+        .map(|g| {
+            let k = g.len();
+            (g[0].0, if k % 2 == 1 { g[k / 2].1 } else { 0.5 * (g[k / 2 - 1].1 + g[k / 2].1) })
+        })
+        .collect();
+    let (lo, hi) = (medians.first()?.0, medians.last()?.0);
+    if medians.len() < 2 || hi - lo < 0.2 - 1e-9 {
         return None;
     }
-    let n = samples.len() as f64;
-    let (mt, ms) = (samples.iter().map(|s| s.0).sum::<f64>() / n, samples.iter().map(|s| s.1).sum::<f64>() / n);
-    let var: f64 = samples.iter().map(|s| (s.0 - mt).powi(2)).sum();
-    Some(samples.iter().map(|s| (s.0 - mt) * (s.1 - ms)).sum::<f64>() / var)
+    let n = medians.len() as f64;
+    let (mt, ms) = (medians.iter().map(|m| m.0).sum::<f64>() / n, medians.iter().map(|m| m.1).sum::<f64>() / n);
+    let var: f64 = medians.iter().map(|m| (m.0 - mt).powi(2)).sum();
+    Some(medians.iter().map(|m| (m.0 - mt) * (m.1 - ms)).sum::<f64>() / var)
 }
 
 /// The least-squares slope of `y` on `x` (cov / var); `None` below 3 points or without spread.
@@ -361,6 +371,11 @@ pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: O
         ca.push(r(p_ca));
     }
     let (slope_radar, slope_oracle) = (ls_slope(&truth, &radar)?, ls_slope(&truth, &ca)?);
+    // The radar forecast's residual scaled by the least-squares factor through zero (fitted on
+    // these vehicles): the closest a read-out of this estimate that trusts it by a fixed share
+    // comes to the truth.
+    let rr: f64 = radar.iter().map(|r| r * r).sum();
+    let scale = if rr > 0.0 { truth.iter().zip(&radar).map(|(t, r)| t * r).sum::<f64>() / rr } else { 0.0 };
     let mean_abs = |v: &mut dyn Iterator<Item = f64>| {
         let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x.abs(), n + 1));
         s / n as f64
@@ -372,6 +387,8 @@ pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: O
         slope_oracle,
         truth_mean_abs: mean_abs(&mut truth.iter().copied()),
         radar_mean_abs_error: mean_abs(&mut truth.iter().zip(&radar).map(|(t, r)| t - r)),
+        scale,
+        scaled_mean_abs_error: mean_abs(&mut truth.iter().zip(&radar).map(|(t, r)| t - scale * r)),
         oracle_mean_abs_error: mean_abs(&mut truth.iter().zip(&ca).map(|(t, r)| t - r)),
     })
 }
@@ -393,6 +410,11 @@ pub struct RadarReadout {
     pub radar_mean_abs_error: f64,
     /// Mean |truth − oracle CA| residual, m.
     pub oracle_mean_abs_error: f64,
+    /// The least-squares factor `β` of the truth's residual on the radar forecast's (through
+    /// zero), fitted on the same vehicles.
+    pub scale: f64,
+    /// Mean |truth − β · radar CA| residual, m.
+    pub scaled_mean_abs_error: f64,
 }
 
 /// |wrap(a − b)| in degrees.
@@ -592,7 +614,7 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
         for (band, name) in [(None, "all"), (Some((1.0, 3.0)), "history-mean \\|a\\| 1–3 m/s²")] {
             if let Some(r) = radar_input_readout(m.0, m.3, band) {
                 radar_md.push_str(&format!(
-                    "| {} | {name} | {} | {} | {} | **{:.2}** | {:.2} | {} | {} |\n",
+                    "| {} | {name} | {} | {} | {} | **{:.2}** | {:.2} | {} | {:.2}, {} | {} |\n",
                     m.2.label,
                     r.eligible,
                     r.n,
@@ -600,13 +622,15 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
                     r.slope_radar,
                     r.slope_oracle,
                     metres(r.radar_mean_abs_error),
+                    r.scale,
+                    metres(r.scaled_mean_abs_error),
                     metres(r.oracle_mean_abs_error)
                 ));
             }
         }
     }
     if !radar_md.is_empty() {
-        md.push_str(&format!("\n**The radar input's read-out**: the same residual at 3 s for a constant-acceleration forecast from the truth's speed and the acceleration the vehicle's own radar points give — the least-squares slope over the sweeps of their speed along its heading, `|w|² / (w·h)` for a point's radial-velocity vector `w` (rays within {:.0}° of the heading), the points within {RADAR_BOX_MARGIN_M} m of its box where the labels had it at the sweep's time — on the moving evaluated ground truth whose 3 s truth stays within 1 m of its heading line, with radar points on two sweeps or more over ≥ 0.2 s; the inputs are the model's pipeline's. The oracle CA's slope on the same vehicles beside it. A slope near the oracle's: the sensor carries the acceleration the model does not read; near 0: it does not. The mean \\|truth − forecast\\| residuals say how closely (a constant-speed forecast's is the truth's mean \\|residual\\|).\n\n| inputs of | vehicles | moving, straight | with a radar acceleration | truth's mean \\|residual\\| | slope, radar CA | slope, oracle CA | mean \\|truth − radar CA\\| | mean \\|truth − oracle CA\\| |\n|---|---|---|---|---|---|---|---|---|\n", RADAR_MIN_COS.acos().to_degrees()));
+        md.push_str(&format!("\n**The radar input's read-out**: the same residual at 3 s for a constant-acceleration forecast from the truth's speed and the acceleration the vehicle's own radar points give — the least-squares slope over the sweeps of their speed along its heading, `|w|² / (w·h)` for a point's radial-velocity vector `w` (rays within {:.0}° of the heading), the points within {RADAR_BOX_MARGIN_M} m of its box where the labels had it at the sweep's time — on the moving evaluated ground truth whose 3 s truth stays within 1 m of its heading line, with radar points on two sweeps or more over ≥ 0.2 s; the inputs are the model's pipeline's. The oracle CA's slope on the same vehicles beside it. A slope near the oracle's: the sensor carries the acceleration the model does not read; near 0: it does not. The mean \\|truth − forecast\\| residuals say how closely (a constant-speed forecast's is the truth's mean \\|residual\\|); β is the share of the radar's acceleration a forecast would best trust (least squares, fitted on these vehicles). The radar acceleration is the slope over the sweeps of each sweep's median speed.\n\n| inputs of | vehicles | moving, straight | with a radar acceleration | truth's mean \\|residual\\| | slope, radar CA | slope, oracle CA | mean \\|truth − radar CA\\| | β, mean \\|truth − β · radar CA\\| | mean \\|truth − oracle CA\\| |\n|---|---|---|---|---|---|---|---|---|---|\n", RADAR_MIN_COS.acos().to_degrees()));
         md.push_str(&radar_md);
     }
     md.push_str("\n### Heading of true positives (|Δψ| = |ψ_det − ψ_gt|; flip = |Δψ| > 90°)\n\n");
@@ -934,6 +958,12 @@ mod tests {
         assert_eq!(radar_acceleration(&[(-0.05, 10.0), (-0.15, 9.0)]), None);
         assert_eq!(radar_acceleration(&[(-0.05, 10.0), (-0.05, 9.0)]), None);
         assert_eq!(radar_acceleration(&[]), None);
+        // Per sweep the median: a ghost at 30 m/s in the newest sweep moves nothing. Medians
+        // 10.1 (of 10, 10.1, 30) and 9.0 (of 8.9, 9, 9.1) over 0.4 s: 2.75 m/s².
+        let ghost = [(-0.05, 10.0), (-0.05, 30.0), (-0.05, 10.1), (-0.45, 9.1), (-0.45, 8.9), (-0.45, 9.0)];
+        assert!((radar_acceleration(&ghost).unwrap() - 2.75).abs() < 1e-9);
+        // An even count: the mean of the middle two (9.5 of 9 and 10; 11 of 10 and 12): 1.5 / 0.4.
+        assert!((radar_acceleration(&[(-0.45, 9.0), (-0.45, 10.0), (-0.05, 12.0), (-0.05, 10.0)]).unwrap() - 3.75).abs() < 1e-9);
     }
 
     #[test]
@@ -956,6 +986,7 @@ mod tests {
         // both forecasts exact.
         assert!((r.truth_mean_abs - 5.0).abs() < 1e-9, "{r:?}");
         assert!(r.radar_mean_abs_error < 1e-9 && r.oracle_mean_abs_error < 1e-9, "{r:?}");
+        assert!((r.scale - 1.0).abs() < 1e-9 && r.scaled_mean_abs_error < 1e-9, "{r:?}");
         // Constant speed read from the radar: slope 0, its error the truth's whole residual.
         let c = radar_input_readout(&cfg, &make(false), None).unwrap();
         assert!(c.slope_radar.abs() < 1e-12 && (c.slope_oracle - 1.0).abs() < 1e-9, "{c:?}");
