@@ -78,6 +78,7 @@ phase "the evaluation protocol and the ablation plan, end to end on a short held
   --seeds 9000 --seconds 4 --plots "$BUILD/eval" --out "$BUILD/eval/report.md" --diagnostics > /dev/null
 test -s "$BUILD/eval/breakdown_acceleration.png" && test -s "$BUILD/eval/breakdown_acceleration_history.png" && grep -q "AP@0.5" "$BUILD/eval/report.md"
 grep -q "95 % CI" "$BUILD/eval/report.md" && grep -q "oracle CV" "$BUILD/eval/report.md" && grep -q "False positives on the empty road" "$BUILD/eval/report.md"
+grep -q "The radar input's read-out" "$BUILD/eval/report.md"
 ./target/release/liranet ablate --dry-run --only default,hist_0 | tail -n 1
 
 phase "pkg-config consumer"
