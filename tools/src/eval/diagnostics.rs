@@ -24,7 +24,7 @@
 
 use liranet::Config;
 
-use super::protocol::{CollectOptions, ModelReport, RECALLS, RecallPoint, collect_scene, match_all};
+use super::protocol::{CollectOptions, HISTORY_WINDOW_S, ModelReport, RECALLS, RecallPoint, collect_scene, match_all};
 use super::records::{FrameRecord, GtRecord, TruePositive, eq2_points, eq2_truth, whole_second_indices};
 use super::metrics::ade_fde;
 use super::plots::{ATTRIBUTES, Attribute};
@@ -35,8 +35,11 @@ use crate::sim::scripted::{self, Placement, Script};
 
 /// Least-squares polynomial of degree `degree` (≤ 2, lowered to what the points support) per
 /// axis through `history` ((τ, position), τ ≤ 0, the last at τ = 0), extrapolated to `times` as
-/// `p_now + f(t) − f(0)` with `p_now` the last history position. `None` without history.
+/// `p_now + f(t) − f(0)` with `p_now` the last history position; only the points of the last
+/// [`HISTORY_WINDOW_S`] count (a record's history may reach further back, for a longer radar
+/// history). `None` without history.
 pub fn oracle(history: &[(f64, [f64; 2])], degree: usize, times: &[f64]) -> Option<Vec<[f64; 2]>> {
+    let history = &history[history.partition_point(|h| h.0 < -HISTORY_WINDOW_S - 1e-9)..];
     let now = history.last()?.1;
     let d = degree.min(history.len() - 1).min(2);
     if d == 0 {
@@ -784,6 +787,10 @@ mod tests {
         let two = oracle(&[(-0.5, [0.0, 0.0]), (0.0, [5.0, 0.0])], 2, &times).unwrap();
         assert!((two[2][0] - 35.0).abs() < 1e-9);
         assert_eq!(oracle(&[], 1, &times), None);
+        // Labels older than the 0.5 s window (a longer radar history keeps them) do not count:
+        // a point at τ = −0.9 far off the track leaves the forecast as it was.
+        let longer = oracle(&[(-0.9, [-50.0, 30.0]), (-0.5, [0.0, 0.0]), (0.0, [5.0, 0.0])], 2, &times).unwrap();
+        assert_eq!(longer, two);
     }
 
     #[test]

@@ -134,12 +134,15 @@ pub fn ground_truth(cfg: &Config, l: &FrameLabels) -> Vec<GtRecord> {
 
 /// The evaluated ground truth of frame `i` of `labels` (time-ordered lidar frames of one scene)
 /// as [`ground_truth`], with each vehicle's history: its labels in the frames within
-/// [`HISTORY_WINDOW_S`] before frame `i` (same instance id), positions in frame `i`'s
-/// reference frame, and the mean of their accelerations.
+/// [`HISTORY_WINDOW_S`] before frame `i` (same instance id), or within the config's radar
+/// history where that is longer (for the radar read-out; the oracles use the last
+/// [`HISTORY_WINDOW_S`] of it), positions in frame `i`'s reference frame, and the mean of their
+/// accelerations over [`HISTORY_WINDOW_S`].
 pub fn ground_truth_at(cfg: &Config, labels: &[FrameLabels], i: usize) -> Vec<GtRecord> {
     let l = &labels[i];
     let ego_yaw = l.ego_yaw();
-    let window = (HISTORY_WINDOW_S * 1e6).round() as i64;
+    let window = (HISTORY_WINDOW_S.max(cfg.radar.history_s) * 1e6).round() as i64;
+    let accel_window = (HISTORY_WINDOW_S * 1e6).round() as i64;
     let earlier: Vec<&FrameLabels> = labels[..=i].iter().rev().take_while(|f| l.t_us - f.t_us <= window).collect();
     l.objects
         .iter()
@@ -153,7 +156,9 @@ pub fn ground_truth_at(cfg: &Config, labels: &[FrameLabels], i: usize) -> Vec<Gt
             for f in earlier.iter().rev() {
                 if let Some(h) = f.objects.iter().find(|h| h.id == o.id) {
                     history.push(((f.t_us - l.t_us) as f64 * 1e-6, l.world_to_ego([h.x, h.y])));
-                    accels.push(h.accel);
+                    if l.t_us - f.t_us <= accel_window {
+                        accels.push(h.accel);
+                    }
                 }
             }
             Some(GtRecord {

@@ -31,7 +31,8 @@ pub struct GtRecord {
     pub lidar_points: u32,
     /// Distance to the ego, m.
     pub distance: f64,
-    /// The labelled centres over the history window, oldest first, ending with this frame:
+    /// The labelled centres over the history window (0.5 s, or the radar history where that is
+    /// longer), oldest first, ending with this frame:
     /// (time relative to this frame ≤ 0, s; centre in this frame's reference frame).
     pub history: Vec<(f64, [f64; 2])>,
     /// With `--diagnostics`: the trajectory header's most probable mode on an ROI at this box
