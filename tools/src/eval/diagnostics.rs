@@ -396,6 +396,35 @@ pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: O
     })
 }
 
+/// How much the radar input's acceleration could still add to a model's forecasts: on the
+/// model's moving true positives in `pairs` with a 3 s truth and a radar acceleration `a`
+/// ([`radar_acceleration`] of the ground truth's samples), its 3 s waypoint moved along the
+/// true heading `u` by `β · a · t²/2`, `β` the least-squares share (through zero) of the
+/// model's along-heading miss `(p_true − p_model)·u` that `a · t²/2` explains, fitted on these
+/// vehicles (an upper bound for any fixed share). Returns `(n, the model's FDE, β, the FDE
+/// after the shift)`; `None` below 3 vehicles.
+pub fn radar_correction(cfg: &Config, frames: &[FrameRecord], pairs: &[(TruePositive, f64, f64)]) -> Option<(usize, f64, f64, f64)> {
+    let (k3, t3) = (*whole_second_indices(cfg).last()?, *eq2_times(cfg).last()?);
+    let mut v = Vec::new();
+    for (tp, _, _) in pairs {
+        let f = &frames[tp.frame];
+        let g = &f.gts[tp.gt];
+        if !g.moving {
+            continue;
+        }
+        let (Some(Some(p_true)), Some(wp), Some(a)) = (g.future.get(k3).copied(), f.dets[tp.det].modes.first().and_then(|m| m.1.get(k3)), radar_acceleration(&g.radar_speeds)) else { continue };
+        v.push((p_true, [wp[0], wp[1]], [g.bbox.yaw.cos(), g.bbox.yaw.sin()], 0.5 * a * t3 * t3));
+    }
+    if v.len() < 3 {
+        return None;
+    }
+    let miss = |(p, w, u, _): &([f64; 2], [f64; 2], [f64; 2], f64)| (p[0] - w[0]) * u[0] + (p[1] - w[1]) * u[1];
+    let ss: f64 = v.iter().map(|x| x.3 * x.3).sum();
+    let beta = if ss > 0.0 { v.iter().map(|x| miss(x) * x.3).sum::<f64>() / ss } else { 0.0 };
+    let fde = |b: f64| v.iter().map(|(p, w, u, s)| (p[0] - w[0] - b * s * u[0]).hypot(p[1] - w[1] - b * s * u[1])).sum::<f64>() / v.len() as f64;
+    Some((v.len(), fde(0.0), beta, fde(beta)))
+}
+
 /// [`radar_input_readout`]'s figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RadarReadout {
@@ -631,6 +660,18 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
                 ));
             }
         }
+    }
+    let mut corr_md = String::new();
+    for m in models {
+        for (i, rp) in m.2.recall_points.iter().enumerate() {
+            if let Some((n, fde, beta, fde_b)) = radar_correction(m.0, m.3, &rp.pairs) {
+                corr_md.push_str(&format!("| {} | {:.0} % | {n} | {} | {beta:.2} | {} ({}) |\n", m.2.label, 100.0 * RECALLS[i], metres(fde), metres(fde_b), super::tables::relative(fde_b, fde)));
+            }
+        }
+    }
+    if !corr_md.is_empty() {
+        radar_md.push_str("\n**The model's forecasts with the radar's acceleration added**: on the model's moving true positives with a radar acceleration, the 3 s waypoint moved along the true heading by β · a · t²/2, β the least-squares share of the model's along-heading miss that it explains (fitted on these vehicles: an upper bound for a fixed share).\n\n| model | recall | n | FDE, model | β | FDE, model + β · radar CA (change) |\n|---|---|---|---|---|---|\n");
+        radar_md.push_str(&corr_md);
     }
     if !radar_md.is_empty() {
         md.push_str(&format!("\n**The radar input's read-out**: the same residual at 3 s for a constant-acceleration forecast from the truth's speed and the acceleration the vehicle's own radar points give — the least-squares slope over the sweeps of their speed along its heading, `|w|² / (w·h)` for a point's radial-velocity vector `w` (rays within {:.0}° of the heading), the points within {RADAR_BOX_MARGIN_M} m of its box where the labels had it at the sweep's time — on the moving evaluated ground truth whose 3 s truth stays within 1 m of its heading line, with radar points on two sweeps or more over ≥ 0.2 s; the inputs are the model's pipeline's. The oracle CA's slope on the same vehicles beside it. A slope near the oracle's: the sensor carries the acceleration the model does not read; near 0: it does not. The mean \\|truth − forecast\\| residuals say how closely (a constant-speed forecast's is the truth's mean \\|residual\\|); β is the share of the radar's acceleration a forecast would best trust (least squares, fitted on these vehicles). The radar acceleration is the slope over the sweeps of each sweep's median speed.\n\n| inputs of | vehicles | moving, straight | with a radar acceleration | truth's mean \\|residual\\| | slope, radar CA | slope, oracle CA | mean \\|truth − radar CA\\| | β, mean \\|truth − β · radar CA\\| | mean \\|truth − oracle CA\\| |\n|---|---|---|---|---|---|---|---|---|---|\n", RADAR_MIN_COS.acos().to_degrees()));
@@ -998,6 +1039,34 @@ mod tests {
         let c = radar_input_readout(&cfg, &make(false), None).unwrap();
         assert!(c.slope_radar.abs() < 1e-12 && (c.slope_oracle - 1.0).abs() < 1e-9, "{c:?}");
         assert!((c.radar_mean_abs_error - 5.0).abs() < 1e-9, "{c:?}");
+    }
+
+    #[test]
+    fn the_radar_correction_adds_what_a_constant_speed_forecast_misses() {
+        // The accelerating car forecast at constant speed, with exact radar samples: its miss
+        // at 3 s is a·t²/2 along the heading (4.5·|a|), which the radar's a explains fully: β
+        // = 1 and no error left. Forecast exactly instead: nothing to explain, β = 0.
+        let cfg = Config::compact();
+        let make = |exact_forecast: bool| {
+            accelerating_frames(|_, a, x0, fr| {
+                for (s, w) in fr.dets[0].modes[0].1.iter_mut().enumerate() {
+                    let t = 0.5 * (s + 1) as f64;
+                    w[0] = track(x0, if exact_forecast { a } else { 0.0 }, t)[0];
+                }
+                fr.gts[0].radar_speeds = [-0.05, -0.25, -0.45].iter().map(|&t| (t, 10.0 + a * t)).collect();
+            })
+        };
+        let f = make(false);
+        let rp = report("m", &cfg, &f).recall_points[0].clone();
+        let (n, fde, beta, after) = radar_correction(&cfg, &f, &rp.pairs).unwrap();
+        let moving = rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving).count();
+        assert_eq!(n, moving);
+        let want = rp.pairs.iter().filter(|(tp, _, _)| f[tp.frame].gts[tp.gt].moving).map(|(tp, _, _)| 4.5 * ACCELS[tp.frame % 5].abs()).sum::<f64>() / n as f64;
+        assert!((fde - want).abs() < 1e-9 && (beta - 1.0).abs() < 1e-9 && after < 1e-9, "{fde} {want} {beta} {after}");
+        let f = make(true);
+        let rp = report("m", &cfg, &f).recall_points[0].clone();
+        let (_, fde, beta, after) = radar_correction(&cfg, &f, &rp.pairs).unwrap();
+        assert!(fde < 1e-9 && beta.abs() < 1e-9 && after < 1e-9, "{fde} {beta} {after}");
     }
 
     #[test]
