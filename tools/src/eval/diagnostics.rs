@@ -283,11 +283,13 @@ pub fn radar_speed_samples(cfg: &Config, graph: &liranet::features::radar::Radar
     let dr = cfg.radar.history_s / m as f64;
     let pts = &graph.points.data;
     let sweep_of = &graph.point_sweep.data;
+    // Each sweep window's centre, τ ≤ 0.
+    let taus: Vec<f64> = (0..m).map(|k| -(k as f64 + 0.5) * dr).collect();
     gts.iter()
         .map(|g| {
             let (h, l2, w2) = ([g.bbox.yaw.cos(), g.bbox.yaw.sin()], g.bbox.length / 2.0 + RADAR_BOX_MARGIN_M, g.bbox.width / 2.0 + RADAR_BOX_MARGIN_M);
             // The box's centre per sweep (None where the labels do not reach back that far).
-            let centres: Vec<Option<[f64; 2]>> = (0..m).map(|k| centre_at(&g.history, -(k as f64 + 0.5) * dr)).collect();
+            let centres: Vec<Option<[f64; 2]>> = taus.iter().map(|&tau| centre_at(&g.history, tau)).collect();
             let mut out = Vec::new();
             for (i, p) in pts.chunks_exact(liranet::features::radar::RADAR_POINT_DIM).enumerate() {
                 let k = sweep_of[i] as usize;
@@ -301,7 +303,7 @@ pub fn radar_speed_samples(cfg: &Config, graph: &liranet::features::radar::Radar
                 if ww < 0.09 || wh.abs() < RADAR_MIN_COS * ww.sqrt() {
                     continue;
                 }
-                out.push((-(k as f64 + 0.5) * dr, ww / wh));
+                out.push((taus[k], ww / wh));
             }
             out
         })
@@ -326,16 +328,27 @@ pub fn radar_acceleration(samples: &[(f64, f64)]) -> Option<f64> {
     if medians.len() < 2 || hi - lo < 0.2 - 1e-9 {
         return None;
     }
-    let n = medians.len() as f64;
-    let (mt, ms) = (medians.iter().map(|m| m.0).sum::<f64>() / n, medians.iter().map(|m| m.1).sum::<f64>() / n);
-    let var: f64 = medians.iter().map(|m| (m.0 - mt).powi(2)).sum();
-    Some(medians.iter().map(|m| (m.0 - mt) * (m.1 - ms)).sum::<f64>() / var)
+    let (taus, speeds): (Vec<f64>, Vec<f64>) = medians.into_iter().unzip();
+    slope_of(&taus, &speeds)
+}
+
+/// The least-squares factor `β` of `y ≈ β · x` through zero (0 when `x` is all zero).
+fn share_through_zero(y: &[f64], x: &[f64]) -> f64 {
+    let xx: f64 = x.iter().map(|a| a * a).sum();
+    if xx > 0.0 { y.iter().zip(x).map(|(b, a)| a * b).sum::<f64>() / xx } else { 0.0 }
 }
 
 /// The least-squares slope of `y` on `x` (cov / var); `None` below 3 points or without spread.
 fn ls_slope(x: &[f64], y: &[f64]) -> Option<f64> {
-    let n = x.len();
-    if n < 3 || y.len() != n {
+    if x.len() < 3 {
+        return None;
+    }
+    slope_of(x, y)
+}
+
+/// The least-squares slope of `y` on `x` (cov / var); `None` without points or spread.
+fn slope_of(x: &[f64], y: &[f64]) -> Option<f64> {
+    if x.is_empty() || y.len() != x.len() {
         return None;
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
@@ -377,8 +390,7 @@ pub fn radar_input_readout(cfg: &Config, frames: &[FrameRecord], history_band: O
     // The radar forecast's residual scaled by the least-squares factor through zero (fitted on
     // these vehicles): the closest a read-out of this estimate that trusts it by a fixed share
     // comes to the truth.
-    let rr: f64 = radar.iter().map(|r| r * r).sum();
-    let scale = if rr > 0.0 { truth.iter().zip(&radar).map(|(t, r)| t * r).sum::<f64>() / rr } else { 0.0 };
+    let scale = share_through_zero(&truth, &radar);
     let mean_abs = |v: &mut dyn Iterator<Item = f64>| {
         let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x.abs(), n + 1));
         s / n as f64
@@ -418,9 +430,9 @@ pub fn radar_correction(cfg: &Config, frames: &[FrameRecord], pairs: &[(TruePosi
     if v.len() < 3 {
         return None;
     }
-    let miss = |(p, w, u, _): &([f64; 2], [f64; 2], [f64; 2], f64)| (p[0] - w[0]) * u[0] + (p[1] - w[1]) * u[1];
-    let ss: f64 = v.iter().map(|x| x.3 * x.3).sum();
-    let beta = if ss > 0.0 { v.iter().map(|x| miss(x) * x.3).sum::<f64>() / ss } else { 0.0 };
+    let miss: Vec<f64> = v.iter().map(|(p, w, u, _)| (p[0] - w[0]) * u[0] + (p[1] - w[1]) * u[1]).collect();
+    let shift: Vec<f64> = v.iter().map(|x| x.3).collect();
+    let beta = share_through_zero(&miss, &shift);
     let fde = |b: f64| v.iter().map(|(p, w, u, s)| (p[0] - w[0] - b * s * u[0]).hypot(p[1] - w[1] - b * s * u[1])).sum::<f64>() / v.len() as f64;
     Some((v.len(), fde(0.0), beta, fde(beta)))
 }
