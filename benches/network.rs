@@ -11,14 +11,18 @@ use liranet::features::radar::{RadarGraph, SweepPairs};
 use liranet::model::input::{RadarBatch, RadarSlots};
 use liranet::model::network::LiRaNetConfig;
 
-/// 5 sweeps × ~770 associated cells (800 draws, repeats dropped) at pseudo-random places on the 100 × 100 radar grid (the
-/// simulator's scenes associate 1–6 k of the 50 000 (sweep, cell) slots).
+/// 5 sweeps × ~690 associated cells (800 draws, repeats dropped) at pseudo-random places on the
+/// compact preset's 50 × 50 radar grid (the simulator's scenes associate ~2–4 k of its 12 500
+/// (sweep, cell) slots; at the earlier 100 × 100 grid 1–6 k of 50 000).
+/// The compact preset's radar grid side (80 m at 1.6 m).
+const RADAR_HW: usize = 50;
+
 fn radar_slots(d: &Device) -> RadarBatch {
     host_slots().into_batch(d)
 }
 
 fn host_slots() -> RadarSlots {
-    let mut slots = RadarSlots::new(1, 5, 100, 100);
+    let mut slots = RadarSlots::new(1, 5, RADAR_HW, RADAR_HW);
     for (s, p) in host_graph().pairs.iter().enumerate() {
         for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
             slots.push(0, s, cell as usize, f);
@@ -36,7 +40,7 @@ fn host_graph() -> RadarGraph {
             let mut cells: Vec<u32> = (0..800)
                 .map(|_| {
                     state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                    ((state >> 33) % 10_000) as u32
+                    ((state >> 33) % (RADAR_HW * RADAR_HW) as u64) as u32
                 })
                 .collect();
             cells.sort_unstable();
@@ -53,7 +57,7 @@ fn host_graph() -> RadarGraph {
         index: Raster { shape: vec![0], data: Vec::new() },
         features: raster(vec![0], Vec::new()),
         pairs,
-        grid: (100, 100),
+        grid: (RADAR_HW, RADAR_HW),
         cells_associated,
     }
 }

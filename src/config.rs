@@ -292,8 +292,9 @@ impl Config {
     }
 
     /// The shipped default: 80 m square centred on the ego at 0.4 m cells (200 × 200), 1 m height
-    /// bins over [−2, 4) m, 5 lidar sweeps 0.1 s apart; radar grid 0.5× (0.8 m cells, 100 × 100),
-    /// 5 radar sweeps over 0.5 s, K = 1, d = 5 cells (4 m: the paper's reach in metres).
+    /// bins over [−1.7, 4.3) m, 5 lidar sweeps 0.1 s apart; radar grid 0.25× (the paper's final
+    /// model: 1.6 m cells, 50 × 50), 5 radar sweeps over 0.5 s, K = 1, d = 2.5 cells (4 m: the
+    /// paper's reach in metres). Models trained before 2026-12-24 carry 0.5× (0.8 m, d = 5).
     ///
     /// FLOP budget (2 cores, flex measured at ~36 GFLOP/s): network ≤ 1.4 GFLOP (≈ 40 ms),
     /// features ≤ 3 ms (voxelisation 1.2 M input cells, radar graph over 10 k cells × 5 sweeps),
@@ -322,11 +323,11 @@ impl Config {
             },
             radar: RadarConfig {
                 enabled: true,
-                grid_ratio: 0.5,
+                grid_ratio: 0.25,
                 sweeps: 5,
                 history_s: 0.5,
                 neighbors: 1,
-                max_distance_cells: Some(5.0),
+                max_distance_cells: Some(2.5),
                 max_points_per_frame: 4096,
                 max_points_per_sweep: 8192,
                 stale_after_s: default_stale_after_s(),
@@ -569,7 +570,8 @@ mod tests {
         c.validate().unwrap();
         let d = c.dims();
         assert_eq!((d.height, d.width, d.z_bins), (200, 200, 6));
-        assert_eq!((d.radar_height, d.radar_width), (100, 100));
+        assert_eq!((d.radar_height, d.radar_width), (50, 50)); // 1.6 m cells over 80 m
+        assert_eq!(c.radar.max_distance_cells.unwrap() * c.radar_resolution_m(), 4.0); // the paper's 4 m reach
         assert_eq!(c.waypoints(), 6);
     }
 

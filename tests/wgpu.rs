@@ -56,7 +56,7 @@ fn flex_and_wgpu_agree_and_a_gpu_pipeline_runs() {
         let l = Tensor::<1>::from_floats(lidar.as_slice(), d).reshape([1, ncfg.lidar_channels, dims.height, dims.width]);
         let m = Tensor::<1>::from_floats(map.as_slice(), d).reshape([1, 3, dims.height, dims.width]);
         let mut slots = RadarSlots::new(1, 5, dims.radar_height, dims.radar_width);
-        for (s, cell) in [(0, 3), (0, 40), (1, 40), (2, 41), (4, 100), (4, 3)] {
+        for (s, cell) in [(0, 3), (0, 40), (1, 40), (2, 41), (4, 60), (4, 3)] { // of 8 × 8 radar cells
             slots.push(0, s, cell, &[2.0, -1.0, 5.0, 3.0, -2.0, 0.4, 0.1]);
         }
         let rb = slots.into_batch(d);

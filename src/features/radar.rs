@@ -408,8 +408,10 @@ mod tests {
         out
     }
 
+    /// A 20 × 16 m grid of 0.8 m radar cells (0.5× of 0.4 m: the hand-computed cells below).
     fn small_cfg(k: usize, d: Option<f64>) -> Config {
         let mut cfg = Config::compact();
+        cfg.radar.grid_ratio = 0.5;
         cfg.lidar.x_min = -10.0;
         cfg.lidar.x_max = 10.0;
         cfg.lidar.y_min = -8.0;

@@ -40,6 +40,11 @@ fn model_relevant(cfg: &RuntimeConfig) -> serde_json::Value {
             v[section].as_object_mut().unwrap().remove(*k);
         }
     }
+    // A model without radar never reads the radar grid, graph or history: with `enabled`
+    // false on both sides, those fields do not make two configs different.
+    if v["radar"]["enabled"] == serde_json::Value::Bool(false) {
+        v["radar"].as_object_mut().unwrap().retain(|k, _| k == "enabled");
+    }
     v
 }
 
@@ -199,6 +204,34 @@ mod tests {
         let mut c = RuntimeConfig::compact();
         (c.lidar.x_min, c.lidar.x_max, c.lidar.y_min, c.lidar.y_max) = (-6.4, 6.4, -6.4, 6.4);
         c
+    }
+
+    #[test]
+    fn a_model_without_radar_ignores_the_radar_grid_and_one_with_radar_does_not() {
+        let d = Device::flex();
+        let mut cfg = tiny_runtime();
+        cfg.radar.enabled = false;
+        let ncfg = small(&cfg);
+        let dir = std::env::temp_dir().join(format!("liranet-w-off-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("off.safetensors");
+        save(&ncfg.init(&d), &ncfg, &cfg, &p).unwrap();
+        // Another radar grid, graph and history: a model without radar reads none of them.
+        let mut other = cfg.clone();
+        (other.radar.grid_ratio, other.radar.max_distance_cells, other.radar.sweeps, other.radar.history_s) = (0.125, None, 3, 0.3);
+        assert!(load(&p, &other, &d).is_ok());
+        // Radar on in the context: refused, naming `radar.enabled`.
+        other.radar.enabled = true;
+        let e = load(&p, &other, &d).unwrap_err();
+        assert!(matches!(&e, Error::Weights(m) if m.contains("radar.enabled: weights false, context true")), "{e}");
+        // A radar model still refuses another radar grid, naming the field.
+        let mut on = tiny_runtime();
+        let ncfg = small(&on);
+        save(&ncfg.init(&d), &ncfg, &on, &p).unwrap();
+        on.radar.grid_ratio = 0.5;
+        let e = load(&p, &on, &d).unwrap_err();
+        assert!(matches!(&e, Error::Weights(m) if m.contains("radar.grid_ratio")), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

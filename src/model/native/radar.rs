@@ -573,9 +573,10 @@ mod tests {
         assert!(native.forward(&g).is_none());
     }
 
-    /// The graph as the features stage builds it (K = 1, the compact preset's radius of 5 cells,
-    /// random points over a 24 × 20 m grid and beyond it, three sweeps), at the shipped
-    /// network's widths: the module equals burn's on the same slots within 1e-5.
+    /// The graph as the features stage builds it (K = 1 and a 4 m radius, on the compact preset's
+    /// 1.6 m grid and on the earlier 0.8 m one; random points over a 24 × 20 m grid and beyond it,
+    /// three sweeps), at the shipped network's widths: the module equals burn's on the same slots
+    /// within 1e-5.
     #[test]
     fn radar_module_on_a_built_graph_equals_burns() {
         use crate::config::Config;
@@ -583,42 +584,45 @@ mod tests {
         let d = Device::flex();
         let module = RadarFeaturesConfig::new(3).with_hidden(32).with_spatial_dim(16).with_output_dim(4).with_temporal_hidden(Some(32)).init(&d);
         let native = NativeRadar::from_burn(&module).expect("chained layers");
-        let mut cfg = Config::compact();
-        (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -10.0, 10.0);
-        let mut state = 5u64;
-        let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
-        let sweeps: Vec<RadarSweepPoints> = [12, 30, 5]
-            .iter()
-            .map(|&n| {
-                let mut s = RadarSweepPoints::default();
-                for _ in 0..n {
-                    s.x.push(next() * 28.0 - 14.0);
-                    s.y.push(next() * 24.0 - 12.0);
-                    s.rcs.push(next() * 20.0 - 5.0);
-                    s.vx.push(next() * 20.0 - 10.0);
-                    s.vy.push(next() * 6.0 - 3.0);
-                    s.age_s.push(0.0);
+        for (ratio, d_cells, min_slots) in [(0.25, 2.5, 150), (0.5, 5.0, 500)] {
+            let mut cfg = Config::compact();
+            (cfg.lidar.x_min, cfg.lidar.x_max, cfg.lidar.y_min, cfg.lidar.y_max) = (-12.0, 12.0, -10.0, 10.0);
+            (cfg.radar.grid_ratio, cfg.radar.max_distance_cells) = (ratio, Some(d_cells));
+            let mut state = 5u64;
+            let mut next = || {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (state >> 40) as f32 / (1u64 << 24) as f32
+            };
+            let sweeps: Vec<RadarSweepPoints> = [12, 30, 5]
+                .iter()
+                .map(|&n| {
+                    let mut s = RadarSweepPoints::default();
+                    for _ in 0..n {
+                        s.x.push(next() * 28.0 - 14.0);
+                        s.y.push(next() * 24.0 - 12.0);
+                        s.rcs.push(next() * 20.0 - 5.0);
+                        s.vx.push(next() * 20.0 - 10.0);
+                        s.vy.push(next() * 6.0 - 3.0);
+                        s.age_s.push(0.0);
+                    }
+                    s
+                })
+                .collect();
+            let graph = crate::features::radar::build_graph_in(&cfg, &sweeps, Vec::new(), Vec::new(), Vec::new(), false);
+            let (h, w) = graph.grid;
+            let slot_count: usize = graph.pairs.iter().map(|p| p.len()).sum();
+            assert!(slot_count > min_slots && graph.pairs.iter().all(|p| !p.is_empty()), "{slot_count} slots");
+            let mut slots = RadarSlots::new(1, 3, h, w);
+            for (m, p) in graph.pairs.iter().enumerate() {
+                for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
+                    slots.push(0, m, cell as usize, f);
                 }
-                s
-            })
-            .collect();
-        let graph = crate::features::radar::build_graph_in(&cfg, &sweeps, Vec::new(), Vec::new(), Vec::new(), false);
-        let (h, w) = graph.grid;
-        let slot_count: usize = graph.pairs.iter().map(|p| p.len()).sum();
-        assert!(slot_count > 500 && graph.pairs.iter().all(|p| !p.is_empty()), "{slot_count} slots");
-        let mut slots = RadarSlots::new(1, 3, h, w);
-        for (m, p) in graph.pairs.iter().enumerate() {
-            for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
-                slots.push(0, m, cell as usize, f);
             }
+            let got = native.forward(&graph).expect("this module's sweeps").to_chw();
+            let want = module.forward(&slots.into_batch(&d)).into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
+            let diff = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+            let scale = want.iter().map(|v| v.abs()).fold(0.0, f32::max);
+            assert!(diff <= 1e-5, "grid {ratio}×: differs by {diff} (values up to {scale})");
         }
-        let got = native.forward(&graph).expect("this module's sweeps").to_chw();
-        let want = module.forward(&slots.into_batch(&d)).into_data().convert::<f32>().try_into_vec::<f32>().unwrap();
-        let diff = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
-        let scale = want.iter().map(|v| v.abs()).fold(0.0, f32::max);
-        assert!(diff <= 1e-5, "differs by {diff} (values up to {scale})");
     }
 }

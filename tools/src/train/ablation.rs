@@ -1,10 +1,10 @@
 //! The paper's radar ablations (its graph, resolution and history tables) as runtime-config
 //! variants of the compact preset, and a measurement of what a training step costs here.
 //!
-//! Mapping to the compact preset (0.4 m lidar cells, radar grid 0.5× = 0.8 m cells, d = 5 cells
-//! ≈ 4 m, M = 5 sweeps over 0.5 s):
-//! - graph: (K, d) = (1, 1), (1, 5), (1, 12), (1, ∞), (2, ∞), d in radar cells;
-//! - resolution: radar grid 0.125×, 0.25×, 0.5×, 1× the lidar grid, d scaled to keep ≈ 4 m;
+//! Mapping to the compact preset (0.4 m lidar cells, radar grid 0.25× = 1.6 m cells, d = 2.5 cells
+//! = 4 m, M = 5 sweeps over 0.5 s):
+//! - graph: (K, d) = (1, 1), (1, 2.5), (1, 5), (1, 12), (1, ∞), (2, ∞), d in radar cells;
+//! - resolution: radar grid 0.125×, 0.25×, 0.5×, 1× the lidar grid, d scaled to keep 4 m;
 //! - history: 0 s (one sweep of 1/13 s, the latest revolution of each radar), 0.1 s (one sweep),
 //!   0.2 s (two sweeps), 0.5 s (five sweeps).
 
@@ -40,17 +40,18 @@ pub fn variants(base: &Config) -> Vec<Variant> {
         c.name = format!("ablate-{name}");
         out.push(Variant { name, what, config: c });
     };
-    add("default", "K = 1, d = 5, 0.5×, 0.5 s", &|_| {});
+    add("default", "K = 1, d = 2.5, 0.25×, 0.5 s", &|_| {});
     add("k1_d1", "graph", &|c| c.radar.max_distance_cells = Some(1.0));
+    add("k1_d5", "graph", &|c| c.radar.max_distance_cells = Some(5.0));
     add("k1_d12", "graph", &|c| c.radar.max_distance_cells = Some(12.0));
     add("k1_dinf", "graph", &|c| c.radar.max_distance_cells = None);
     add("k2_dinf", "graph", &|c| {
         c.radar.neighbors = 2;
         c.radar.max_distance_cells = None;
     });
-    for (name, ratio) in [("res_0.125", 0.125), ("res_0.25", 0.25), ("res_1", 1.0)] {
+    for (name, ratio) in [("res_0.125", 0.125), ("res_0.5", 0.5), ("res_1", 1.0)] {
         add(name, "radar-grid resolution", &|c| {
-            let metres = c.radar.max_distance_cells.unwrap_or(5.0) * c.lidar.resolution_m / c.radar.grid_ratio;
+            let metres = c.radar.max_distance_cells.unwrap_or(2.5) * c.lidar.resolution_m / c.radar.grid_ratio;
             c.radar.grid_ratio = ratio;
             c.radar.max_distance_cells = Some(metres * ratio / c.lidar.resolution_m);
         });
@@ -96,19 +97,19 @@ mod tests {
     fn every_variant_is_a_valid_config_that_differs_as_named() {
         let base = Config::compact();
         let v = variants(&base);
-        assert_eq!(v.len(), 11);
+        assert_eq!(v.len(), 12);
         for x in &v {
             x.config.validate().unwrap_or_else(|e| panic!("{}: {e}", x.name));
         }
         let get = |n: &str| &v.iter().find(|x| x.name == n).unwrap().config;
         assert_eq!(get("default").radar, base.radar);
-        // The association radius stays ≈ 4 m across resolutions: d · cell = 5 · 0.8 m.
-        for n in ["res_0.125", "res_0.25", "default", "res_1"] {
+        // The association radius stays 4 m across resolutions: d · cell = 2.5 · 1.6 m.
+        for n in ["res_0.125", "default", "res_0.5", "res_1"] {
             let c = get(n);
             let metres = c.radar.max_distance_cells.unwrap() * c.radar_resolution_m();
             assert!((metres - 4.0).abs() < 1e-9, "{n}: {metres} m");
         }
-        assert_eq!(get("res_1").radar.grid_ratio, 1.0);
+        assert_eq!((get("res_1").radar.grid_ratio, get("res_0.5").radar.max_distance_cells), (1.0, Some(5.0)));
         assert_eq!((get("hist_0.2").radar.sweeps, get("hist_0.2").radar.history_s), (2, 0.2));
         assert_eq!((get("k2_dinf").radar.neighbors, get("k2_dinf").radar.max_distance_cells), (2, None));
         let names: std::collections::HashSet<_> = v.iter().map(|x| x.name).collect();
