@@ -672,30 +672,42 @@ impl Pipeline {
         };
         let mut occ = Tensor { shape: Vec::new(), data: occ_buf };
         let since = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
-        let ((in_grid, lidar_ms), radar_and_map) = rayon::join(
+        // Three branches on the pool: the lidar voxelisation, the map resampling, and the radar
+        // chain (motion compensation, graph, module). The map comes first in the inner join and
+        // the radar chain waits on that worker's deque for whichever thread is free first: with a
+        // map, the lidar's (the map and the voxelisation take about as long, the radar a fifth of
+        // either); without one, the map's. Run after the map on one thread (as before
+        // 2026-12-24), the radar chain made that branch the features step's longest.
+        let ((in_grid, lidar_ms), ((map_t, map_ms), radar_part)) = rayon::join(
             || {
                 let t = Instant::now();
                 (lidar::voxelize_into(cfg, &lidar_slots, &mut occ), since(t))
             },
-            || -> Result<_> {
-                let t = Instant::now();
-                let radar_sweeps = radar_motion()?;
-                let radar_motion_ms = since(t);
-                let t = Instant::now();
-                let g = radar::build_graph_in(cfg, &radar_sweeps, index_buf, features_buf, pairs_buf, dense_radar);
-                let tg = since(t);
-                let t = Instant::now();
-                let mt = match &map {
-                    Some(mp) => map::resample_in(cfg, mp, &reference, map_buf),
-                    None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, map_buf),
-                };
-                let map_ms = since(t);
-                let t = Instant::now();
-                let radar_features = radar_module.filter(|_| g.sweeps() > 0).map(|m| m.forward_graph(&g));
-                Ok((radar_sweeps, radar_motion_ms, (g, tg), (mt, map_ms), (radar_features, since(t))))
+            || {
+                rayon::join(
+                    || {
+                        let t = Instant::now();
+                        let mt = match &map {
+                            Some(mp) => map::resample_in(cfg, mp, &reference, map_buf),
+                            None => Tensor::filled_in(&[cfg.map.channels, d.height, d.width], 0.0, map_buf),
+                        };
+                        (mt, since(t))
+                    },
+                    || -> Result<_> {
+                        let t = Instant::now();
+                        let radar_sweeps = radar_motion()?;
+                        let radar_motion_ms = since(t);
+                        let t = Instant::now();
+                        let g = radar::build_graph_in(cfg, &radar_sweeps, index_buf, features_buf, pairs_buf, dense_radar);
+                        let tg = since(t);
+                        let t = Instant::now();
+                        let radar_features = radar_module.filter(|_| g.sweeps() > 0).map(|m| m.forward_graph(&g));
+                        Ok((radar_sweeps, radar_motion_ms, (g, tg), (radar_features, since(t))))
+                    },
+                )
             },
         );
-        let (radar_sweeps, radar_motion_ms, (graph, radar_graph_ms), (map_t, map_ms), (radar_features, radar_module_ms)) = radar_and_map?;
+        let (radar_sweeps, radar_motion_ms, (graph, radar_graph_ms), (radar_features, radar_module_ms)) = radar_part?;
         let t3 = Instant::now();
         // --- what was missing ---------------------------------------------------------------
         let stale_us = us(cfg.radar.stale_after_s);
