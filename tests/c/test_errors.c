@@ -503,9 +503,9 @@ static int test_invalid_config_value(void) {
   char *json = (char *)malloc(len + 16);
   CHECK_STATUS(liranet_context_get_config(ctx, json, len + 1, &len), LIRANET_STATUS_OK);
   liranet_context_destroy(ctx);
-  char *p = strstr(json, "\"grid_ratio\": 0.5");
+  char *p = strstr(json, "\"grid_ratio\": 0.25");
   CHECK(p != NULL);
-  memcpy(p + strlen("\"grid_ratio\": "), "7.0", 3); /* 0.5 -> 7.0 */
+  memcpy(p + strlen("\"grid_ratio\": "), "7.00", 4); /* 0.25 -> 7.00 */
   liranet_context *bad = NULL;
   CHECK_STATUS(liranet_context_create(json, NULL, &bad), LIRANET_STATUS_CONFIG_INVALID);
   CHECK(bad == NULL);
