@@ -297,7 +297,7 @@ impl Config {
     /// paper's reach in metres). Models trained before 2026-12-24 carry 0.5× (0.8 m, d = 5).
     ///
     /// FLOP budget (2 cores, flex measured at ~36 GFLOP/s): network ≤ 1.4 GFLOP (≈ 40 ms),
-    /// features ≤ 3 ms (voxelisation 1.2 M input cells, radar graph over 10 k cells × 5 sweeps),
+    /// features ≤ 3 ms (voxelisation 1.2 M input cells, radar graph over 2.5 k cells × 5 sweeps),
     /// decode ≤ 5 ms: ≤ 50 ms a run.
     pub fn compact() -> Self {
         Config {
