@@ -11,12 +11,12 @@ use liranet::features::radar::{RadarGraph, SweepPairs};
 use liranet::model::input::{RadarBatch, RadarSlots};
 use liranet::model::network::LiRaNetConfig;
 
-/// 5 sweeps × ~690 associated cells (800 draws, repeats dropped) at pseudo-random places on the
-/// compact preset's 50 × 50 radar grid (the simulator's scenes associate ~2–4 k of its 12 500
-/// (sweep, cell) slots; at the earlier 100 × 100 grid 1–6 k of 50 000).
 /// The compact preset's radar grid side (80 m at 1.6 m).
 const RADAR_HW: usize = 50;
 
+/// 5 sweeps × ~690 associated cells (800 draws, repeats dropped) at pseudo-random places on the
+/// compact preset's 50 × 50 radar grid (the simulator's scenes associate ~2–4 k of its 12 500
+/// (sweep, cell) slots; at the earlier 100 × 100 grid 1–6 k of 50 000).
 fn radar_slots(d: &Device) -> RadarBatch {
     host_slots().into_batch(d)
 }
