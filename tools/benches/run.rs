@@ -158,9 +158,13 @@ fn bench(c: &mut Criterion) {
 /// criterion groups above measure the variants one after the other, 13 s apart, and their p50
 /// ratio moved by ±0.1 between bench runs on this machine (BENCHMARKS.md). Prints each side's
 /// p50, their ratio and the median of the per-frame ratios; writes
-/// `target/criterion/liranet_run_compact/interleaved.json`.
+/// `target/criterion/liranet_run_compact/interleaved.json`; both ratios with a 95 % interval
+/// from a block bootstrap over the frames ([`ratio_intervals`]). Frames a side: 2 000, or
+/// `LIRANET_INTERLEAVED_FRAMES` (400 until 2026-12-25: the same binary's median per-frame ratio
+/// then read 1.009, 1.072 and 1.047 in three runs, BENCHMARKS.md).
 fn interleaved(root: &Path, scene: &Scene) {
-    const FRAMES: usize = 400;
+    let frames_env = std::env::var("LIRANET_INTERLEAVED_FRAMES").ok().and_then(|v| v.parse::<usize>().ok()).filter(|&n| n >= 100);
+    let frames = frames_env.unwrap_or(2000);
     let side = |radar: bool, file: &str| {
         let mut cfg = Config::compact();
         cfg.radar.enabled = radar;
@@ -168,9 +172,9 @@ fn interleaved(root: &Path, scene: &Scene) {
         Replayer::new(scene, cfg, root.join("models").join(file))
     };
     let mut sides = [side(true, "liranet-compact.safetensors"), side(false, "liranet-compact-radar-off.safetensors")];
-    let mut times = [Vec::with_capacity(FRAMES), Vec::with_capacity(FRAMES)];
+    let mut times = [Vec::with_capacity(frames), Vec::with_capacity(frames)];
     // Per side: each run's features, network and decode times (ms) and its vehicles.
-    let mut stages: [Vec<[f64; 4]>; 2] = [Vec::with_capacity(FRAMES), Vec::with_capacity(FRAMES)];
+    let mut stages: [Vec<[f64; 4]>; 2] = [Vec::with_capacity(frames), Vec::with_capacity(frames)];
     let time = |rp: &mut Replayer<'_>| {
         let t = rp.next_frame();
         let t0 = Instant::now();
@@ -183,7 +187,7 @@ fn interleaved(root: &Path, scene: &Scene) {
         time(&mut sides[0]);
         time(&mut sides[1]);
     }
-    for i in 0..FRAMES {
+    for i in 0..frames {
         let order = if i % 2 == 0 { [0, 1] } else { [1, 0] };
         for s in order {
             let (dt, st) = time(&mut sides[s]);
@@ -201,7 +205,8 @@ fn interleaved(root: &Path, scene: &Scene) {
     let (on50, off50) = (p(&times[0], 0.5), p(&times[1], 0.5));
     let (on99, off99) = (p(&times[0], 0.99), p(&times[1], 0.99));
     let pf = percentile(&per_frame, 0.5);
-    println!("liranet_run_compact interleaved ({FRAMES} frames each, by turns): radar on p50 {on50:.2} ms (p99 {on99:.2}), radar off p50 {off50:.2} ms (p99 {off99:.2}); on / off p50 ratio {:.3}, median per-frame ratio {pf:.3}", on50 / off50);
+    let ((p50_lo, p50_hi), (pf_lo, pf_hi)) = ratio_intervals(&times[0], &times[1]);
+    println!("liranet_run_compact interleaved ({frames} frames each, by turns): radar on p50 {on50:.2} ms (p99 {on99:.2}), radar off p50 {off50:.2} ms (p99 {off99:.2}); on / off p50 ratio {:.3} [95 % {p50_lo:.3}, {p50_hi:.3}], median per-frame ratio {pf:.3} [95 % {pf_lo:.3}, {pf_hi:.3}]", on50 / off50);
     let stage = |s: usize, k: usize| p(&stages[s].iter().map(|v| v[k]).collect::<Vec<_>>(), 0.5);
     println!(
         "liranet_run_compact interleaved, stage medians (radar on / off): features {:.2} / {:.2} ms, network {:.2} / {:.2} ms, decode {:.2} / {:.2} ms; vehicles a run {:.0} / {:.0}",
@@ -218,9 +223,56 @@ fn interleaved(root: &Path, scene: &Scene) {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(
         dir.join("interleaved.json"),
-        format!("{{\"frames\": {FRAMES}, \"radar_on_p50_ms\": {on50}, \"radar_on_p99_ms\": {on99}, \"radar_off_p50_ms\": {off50}, \"radar_off_p99_ms\": {off99}, \"p50_ratio\": {}, \"median_per_frame_ratio\": {pf}}}\n", on50 / off50),
+        format!("{{\"frames\": {frames}, \"radar_on_p50_ms\": {on50}, \"radar_on_p99_ms\": {on99}, \"radar_off_p50_ms\": {off50}, \"radar_off_p99_ms\": {off99}, \"p50_ratio\": {}, \"p50_ratio_95\": [{p50_lo}, {p50_hi}], \"median_per_frame_ratio\": {pf}, \"median_per_frame_ratio_95\": [{pf_lo}, {pf_hi}]}}\n", on50 / off50),
     )
     .unwrap();
+}
+
+/// Frames a bootstrap block holds: the host's slow and fast spells last seconds, so frames close
+/// in time are not independent; blocks of this many consecutive frame pairs (~0.5 s of runs)
+/// are resampled whole.
+const BLOCK: usize = 50;
+
+/// 95 % intervals (2.5th and 97.5th percentiles of 2 000 replicates) of the on / off p50 ratio
+/// and of the median per-frame ratio, by a block bootstrap over the frame pairs (`on[i]`,
+/// `off[i]`): each replicate draws `⌈n / BLOCK⌉` blocks of consecutive pairs with replacement
+/// (a fixed-seed generator: the same times give the same intervals).
+fn ratio_intervals(on: &[f64], off: &[f64]) -> ((f64, f64), (f64, f64)) {
+    let n = on.len().min(off.len());
+    let blocks = n.div_ceil(BLOCK);
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = move || {
+        // splitmix64
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        percentile(v, 0.5)
+    };
+    let (mut p50s, mut pfs) = (Vec::with_capacity(2000), Vec::with_capacity(2000));
+    let (mut a, mut b, mut r) = (Vec::with_capacity(n + BLOCK), Vec::with_capacity(n + BLOCK), Vec::with_capacity(n + BLOCK));
+    for _ in 0..2000 {
+        (a.clear(), b.clear(), r.clear());
+        for _ in 0..blocks {
+            let start = (next() % blocks as u64) as usize * BLOCK;
+            for i in start..(start + BLOCK).min(n) {
+                a.push(on[i]);
+                b.push(off[i]);
+                r.push(on[i] / off[i]);
+            }
+        }
+        p50s.push(med(&mut a) / med(&mut b));
+        pfs.push(med(&mut r));
+    }
+    let ci = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (percentile(v, 0.025), percentile(v, 0.975))
+    };
+    (ci(&mut p50s), ci(&mut pfs))
 }
 
 criterion_group!(benches, bench);

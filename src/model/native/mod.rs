@@ -493,18 +493,20 @@ mod tests {
     #[test]
     fn dense_forward_equals_burns() {
         let d = Device::flex();
-        for radar in [0usize, 3] {
+        // The radar grid at the first scale's size (kept apart from the concatenation), at half
+        // of it (the compact preset's 0.25×) and at a third (both resized into the concatenation).
+        let (h, w) = (44, 40);
+        for (radar, (rh, rw)) in [(0usize, (h / 2, w / 2)), (3, (h / 2, w / 2)), (3, (h / 4, w / 4)), (3, (h / 3, w / 3))] {
             let cfg = LiRaNetConfig::new(10, 3, radar).with_lidar_stem([8, 12, 16]).with_map_stem(4).with_blocks([8, 12, 16]).with_branch(6).with_features(8).with_radar_channels(4).with_radar_spatial(8);
             let net = cfg.init(&d);
             let native = NativeDense::new(&net).expect("every layer is native");
-            let (h, w) = (42, 38);
             let lidar = rand(10 * h * w, 1, 1.0);
             let map = rand(3 * h * w, 2, 1.0);
             let lt = Tensor::<4>::from_data(TensorData::new(lidar.clone(), [1, 10, h, w]), &d);
             let mt = Tensor::<4>::from_data(TensorData::new(map.clone(), [1, 3, h, w]), &d);
-            let mut slots = crate::model::input::RadarSlots::new(1, radar, h / 2, w / 2);
+            let mut slots = crate::model::input::RadarSlots::new(1, radar, rh, rw);
             if radar > 0 {
-                for cell in [0, 5, 77, 300, 398] {
+                for cell in [0, 5, 77, 150, 300, 398].into_iter().filter(|&c| c < rh * rw) {
                     slots.push(0, cell % radar, cell, &[10.0, -4.0, 3.0, 5.0, -2.5, 1.0, 0.2]);
                 }
             }
@@ -522,7 +524,7 @@ mod tests {
             assert!(native.pooled_buffers() >= 2, "the outputs went back to the pool ({} kept)", native.pooled_buffers());
             let out = native.forward(&lidar, [10, h, w], &map, [3, h, w], radar_in);
             let (dd, df) = (max_diff(&out.det.to_chw(), &want_det), max_diff(&out.features.to_chw(), &want_feats));
-            assert!(dd <= 1e-5 && df <= 1e-5, "radar {radar}: detection map differs by {dd}, features by {df}");
+            assert!(dd <= 1e-5 && df <= 1e-5, "radar {radar} on {rh} × {rw}: detection map differs by {dd}, features by {df}");
             assert!(want_det.iter().any(|v| v.abs() > 1e-3), "a network that outputs zeros tests nothing");
         }
     }
