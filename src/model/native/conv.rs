@@ -264,6 +264,7 @@ pub(crate) fn copy_run(d: &mut [f32], s: &[f32]) {
         4 => fixed::<4>(d, s),
         7 => fixed::<7>(d, s),
         8 => fixed::<8>(d, s),
+        12 => fixed::<12>(d, s),
         16 => fixed::<16>(d, s),
         24 => fixed::<24>(d, s),
         32 => fixed::<32>(d, s),
@@ -774,7 +775,7 @@ impl pulp::WithSimd for SparseTile<'_> {
         let ow = conv.out_hw(h, w).1;
         let r = tile.len() / (ow * ldc);
         for px in tile.chunks_exact_mut(ldc) {
-            px[off..off + n].copy_from_slice(conv.w.bias());
+            copy_run(&mut px[off..off + n], conv.w.bias());
         }
         // Input rows iy reach output rows oy with oy·s + ky − p = iy for some ky < k.
         let iy_lo = (oy0 * s).saturating_sub(p);

@@ -35,7 +35,7 @@ pub use conv::{Act, ConvLayer, Pool, View};
 pub use header::{HeaderOutput, NativeHeader};
 pub use radar::NativeRadar;
 
-use conv::{add_resized, relu, resize_into};
+use conv::{add_resized, copy_run, relu, resize_into};
 
 use super::network::LiRaNet;
 use crate::features::BevInputs;
@@ -290,8 +290,10 @@ impl NativeDense {
             },
         );
         let ldc = x.c;
+        // (`copy_run`: a fixed-size copy for the usual widths, 8 + 4 on the compact preset, not a
+        // `memcpy` call a pixel.)
         for (d, s) in x.data.chunks_exact_mut(ldc).zip(side.data.chunks_exact(mc + r)) {
-            d[lc..].copy_from_slice(s);
+            copy_run(&mut d[lc..], s);
         }
         self.pool.give_act(side);
         const NAMES: [&str; 2] = ["scale2", "scale3"];
