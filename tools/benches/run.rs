@@ -160,7 +160,7 @@ fn bench(c: &mut Criterion) {
 /// p50, their ratio and the median of the per-frame ratios; writes
 /// `target/criterion/liranet_run_compact/interleaved.json`; both ratios with a 95 % interval
 /// from a block bootstrap over the frames ([`ratio_intervals`]). Frames a side: 2 000, or
-/// `LIRANET_INTERLEAVED_FRAMES` (400 until 2026-12-25: the same binary's median per-frame ratio
+/// `LIRANET_INTERLEAVED_FRAMES` (400 until 2026-12-24: one code path's median per-frame ratio
 /// then read 1.009, 1.072 and 1.047 in three runs, BENCHMARKS.md).
 fn interleaved(root: &Path, scene: &Scene) {
     let frames_env = std::env::var("LIRANET_INTERLEAVED_FRAMES").ok().and_then(|v| v.parse::<usize>().ok()).filter(|&n| n >= 100);
