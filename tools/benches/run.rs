@@ -18,6 +18,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use liranet::Config;
 use liranet::config::CpuEngine;
 use liranet::pipeline::Pipeline;
+use liranet_tools::eval::stats::SplitMix;
 use liranet_tools::sim::scene::{Event, Scene, SceneConfig};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -240,15 +241,7 @@ const BLOCK: usize = 50;
 fn ratio_intervals(on: &[f64], off: &[f64]) -> ((f64, f64), (f64, f64)) {
     let n = on.len().min(off.len());
     let blocks = n.div_ceil(BLOCK);
-    let mut state = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = move || {
-        // splitmix64
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    };
+    let mut rng = SplitMix::new(0x9E37_79B9_7F4A_7C15);
     let med = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         percentile(v, 0.5)
@@ -258,7 +251,7 @@ fn ratio_intervals(on: &[f64], off: &[f64]) -> ((f64, f64), (f64, f64)) {
     for _ in 0..2000 {
         (a.clear(), b.clear(), r.clear());
         for _ in 0..blocks {
-            let start = (next() % blocks as u64) as usize * BLOCK;
+            let start = (rng.next_u64() % blocks as u64) as usize * BLOCK;
             for i in start..(start + BLOCK).min(n) {
                 a.push(on[i]);
                 b.push(off[i]);
