@@ -11,8 +11,12 @@ use liranet::features::radar::{RadarGraph, SweepPairs};
 use liranet::model::input::{RadarBatch, RadarSlots};
 use liranet::model::network::LiRaNetConfig;
 
-/// The compact preset's radar grid side (80 m at 1.6 m).
-const RADAR_HW: usize = 50;
+/// The compact preset's radar grid side (80 m at 1.6 m: 50), from the preset itself.
+fn radar_hw() -> usize {
+    let d = liranet::config::Config::compact().dims();
+    assert_eq!(d.radar_width, d.radar_height, "the compact preset's radar grid is square");
+    d.radar_width
+}
 
 /// 5 sweeps × ~690 associated cells (800 draws, repeats dropped) at pseudo-random places on the
 /// compact preset's 50 × 50 radar grid (the simulator's scenes associate ~2–4 k of its 12 500
@@ -22,7 +26,8 @@ fn radar_slots(d: &Device) -> RadarBatch {
 }
 
 fn host_slots() -> RadarSlots {
-    let mut slots = RadarSlots::new(1, 5, RADAR_HW, RADAR_HW);
+    let hw = radar_hw();
+    let mut slots = RadarSlots::new(1, 5, hw, hw);
     for (s, p) in host_graph().pairs.iter().enumerate() {
         for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
             slots.push(0, s, cell as usize, f);
@@ -34,13 +39,14 @@ fn host_slots() -> RadarSlots {
 /// The same slots as a radar graph (one point per sweep, associated with every one of the
 /// sweep's cells, one slot per cell: K = 1), what the native module reads.
 fn host_graph() -> RadarGraph {
+    let hw = radar_hw();
     let mut state = 7u64;
     let pairs: Vec<SweepPairs> = (0..5)
         .map(|s| {
             let mut cells: Vec<u32> = (0..800)
                 .map(|_| {
                     state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                    ((state >> 33) % (RADAR_HW * RADAR_HW) as u64) as u32
+                    ((state >> 33) % (hw * hw) as u64) as u32
                 })
                 .collect();
             cells.sort_unstable();
@@ -57,7 +63,7 @@ fn host_graph() -> RadarGraph {
         index: Raster { shape: vec![0], data: Vec::new() },
         features: raster(vec![0], Vec::new()),
         pairs,
-        grid: (RADAR_HW, RADAR_HW),
+        grid: (hw, hw),
         cells_associated,
     }
 }

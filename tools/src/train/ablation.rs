@@ -51,9 +51,10 @@ pub fn variants(base: &Config) -> Vec<Variant> {
     });
     for (name, ratio) in [("res_0.125", 0.125), ("res_0.5", 0.5), ("res_1", 1.0)] {
         add(name, "radar-grid resolution", &|c| {
-            let metres = c.radar.max_distance_cells.unwrap_or(2.5) * c.lidar.resolution_m / c.radar.grid_ratio;
+            // The same reach in metres on the new grid (an unbounded reach stays unbounded).
+            let metres = c.radar.max_distance_cells.map(|d| d * c.radar_resolution_m());
             c.radar.grid_ratio = ratio;
-            c.radar.max_distance_cells = Some(metres * ratio / c.lidar.resolution_m);
+            c.radar.max_distance_cells = metres.map(|m| m / c.radar_resolution_m());
         });
     }
     for (name, sweeps, history) in [("hist_0", 1, 1.0 / 13.0), ("hist_0.1", 1, 0.1), ("hist_0.2", 2, 0.2)] {
