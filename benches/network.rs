@@ -26,9 +26,10 @@ fn radar_slots(d: &Device) -> RadarBatch {
 }
 
 fn host_slots() -> RadarSlots {
-    let hw = radar_hw();
-    let mut slots = RadarSlots::new(1, 5, hw, hw);
-    for (s, p) in host_graph().pairs.iter().enumerate() {
+    let graph = host_graph();
+    let (h, w) = graph.grid;
+    let mut slots = RadarSlots::new(1, 5, h, w);
+    for (s, p) in graph.pairs.iter().enumerate() {
         for (&cell, f) in p.cell.iter().zip(p.features.as_chunks::<7>().0) {
             slots.push(0, s, cell as usize, f);
         }
