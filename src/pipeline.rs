@@ -7,7 +7,7 @@
 //! sensor driver's push. A push is atomic: it is decoded and validated completely before the
 //! buffer is touched, so a bad frame leaves the held data as it was.
 
-use std::sync::atomic::{AtomicI64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
 use std::time::Instant;
 
@@ -19,7 +19,7 @@ use crate::log;
 use crate::geometry::{Pose, pose_from_col_major};
 use crate::motion::{self, RadarSweepPoints};
 use crate::sensors::{LidarSweep, MapDtype, MapLayout, MapRaster, PointLayout, RadarFrame};
-use crate::decode::{DecodeConfig, Detection, decode_boxes, decode_trajectories};
+use crate::decode::{DecodeConfig, Detection, decode_boxes, decode_trajectories, kinematics};
 use crate::model::native::{Act, NativeRadar};
 use crate::model::network::{LiRaNet, LiRaNetConfig};
 use crate::model::roi::{GridExtent, Roi};
@@ -115,6 +115,10 @@ pub struct Pipeline {
     spare: Mutex<crate::features::Spare>,
     model: RwLock<Option<Arc<Model>>>,
     decode: RwLock<DecodeConfig>,
+    /// Whether the decode stage moves forecasts by the model's radar-acceleration share (on
+    /// unless [`Pipeline::set_radar_acceleration`] turned it off; the detections are annotated
+    /// with their radar acceleration either way).
+    radar_acceleration: AtomicBool,
     /// The newest reference time inputs were built for (`i64::MIN` before the first): a sensor
     /// frame at or before it arrived too late for that run.
     newest_ref_us: AtomicI64,
@@ -185,6 +189,7 @@ impl Pipeline {
             spare: Mutex::new(crate::features::Spare::default()),
             model: RwLock::new(None),
             decode: RwLock::new(DecodeConfig { score_threshold: cfg.detection.score_threshold, ..DecodeConfig::default() }),
+            radar_acceleration: AtomicBool::new(true),
             newest_ref_us: AtomicI64::new(i64::MIN),
             recorder: RwLock::new(None),
             spare_blocks: Mutex::new(Vec::new()),
@@ -338,6 +343,14 @@ impl Pipeline {
     /// The decoding settings in use.
     pub fn decode_config(&self) -> DecodeConfig {
         *read(&self.decode)
+    }
+
+    /// Turns the decode stage's late radar fusion on or off ([`crate::decode::kinematics`]: the
+    /// forecasts moved by the weights file's `radar_acceleration_share` times each detection's
+    /// radar acceleration; on by default, and a no-op for a file without the share). For
+    /// diagnostics — the evaluation's network-only figures; not recorded in a recording.
+    pub fn set_radar_acceleration(&self, on: bool) {
+        self.radar_acceleration.store(on, Ordering::Relaxed);
     }
 
     /// SHA-256 (lowercase hex) of the loaded weights file, when a model is loaded.
@@ -510,7 +523,11 @@ impl Pipeline {
             }
         };
         let t1 = Instant::now();
-        let detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s, model.net_cfg.scale_calibration.unwrap_or([1.0, 1.0]));
+        let mut detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s, model.net_cfg.scale_calibration.unwrap_or([1.0, 1.0]));
+        let g = &inputs.radar;
+        let points = kinematics::RadarPoints { points: &g.points.data, sweep: &g.point_sweep.data, sweeps: g.sweeps(), history_s: cfg.radar.history_s };
+        let share = model.net_cfg.radar_acceleration_share.filter(|_| self.radar_acceleration.load(Ordering::Relaxed));
+        kinematics::fuse(&mut detections, &points, share);
         let t2 = Instant::now();
         let info = inputs.info.timings;
         let full_info = inputs.info.clone();

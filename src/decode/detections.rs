@@ -44,6 +44,9 @@ pub struct Detection {
     pub class: u32,
     /// Trajectory modes, most probable first.
     pub modes: Vec<Mode>,
+    /// Acceleration along the box's heading that the detection's own radar points show over the
+    /// sweeps, m/s² (`None` without radar or without enough points; [`super::kinematics`]).
+    pub radar_acceleration: Option<f64>,
 }
 
 /// Decoding settings.
@@ -145,7 +148,7 @@ pub fn decode_trajectories(boxes: &[(BevBox, f64)], waypoints: &[f32], mode_logi
                 })
                 .collect();
             ms.sort_by(|a, b| b.probability.partial_cmp(&a.probability).unwrap_or(std::cmp::Ordering::Equal));
-            Detection { bbox: b, score, class: 0, modes: ms }
+            Detection { bbox: b, score, class: 0, modes: ms, radar_acceleration: None }
         })
         .collect()
 }

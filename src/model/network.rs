@@ -95,6 +95,13 @@ pub struct LiRaNetConfig {
     /// (`liranet calibrate`); absent = 1, 1 (the scales as trained).
     #[config(default = "None")]
     pub scale_calibration: Option<[f64; 2]>,
+    /// The share `β` of each detection's radar acceleration (the slope of its own radar points'
+    /// speeds over the sweeps) that the decode stage adds to its forecast as `β · a · t²/2` along
+    /// its heading, fitted after training on calibration scenes (`liranet calibrate
+    /// --radar-acceleration`; [`crate::decode::kinematics`]); absent = none (the forecasts as the
+    /// network gives them).
+    #[config(default = "None")]
+    pub radar_acceleration_share: Option<f64>,
 }
 
 /// Conv + ReLU.

@@ -143,6 +143,14 @@ pub fn load_bytes(bytes: Vec<u8>, what: &str, cfg: &RuntimeConfig, device: &Devi
             return Err(Error::Weights(format!("{what}: scale_calibration {k:?} must be two positive finite factors")));
         }
     }
+    if let Some(b) = net_cfg.radar_acceleration_share {
+        if !(b.is_finite() && (0.0..=1.0).contains(&b)) {
+            return Err(Error::Weights(format!("{what}: radar_acceleration_share {b} must be a finite share in [0, 1]")));
+        }
+        if net_cfg.radar_sweeps == 0 {
+            return Err(Error::Weights(format!("{what}: radar_acceleration_share {b} is set on a model without radar (radar_sweeps 0)")));
+        }
+    }
     let mut net = net_cfg.init(device);
     // allow_partial: missing tensors come back in the result (reported below) instead of as one
     // hard failure.
@@ -283,6 +291,14 @@ mod tests {
             save(&net, &small(&cfg).with_scale_calibration(Some(bad)), &cfg, &dir.join("cal-bad")).unwrap();
             let e = load(&dir.join("cal-bad"), &cfg, &d).unwrap_err();
             assert!(matches!(&e, Error::Weights(m) if m.contains("scale_calibration")), "{e}");
+        }
+        // The radar-acceleration share travels in the metadata too; outside [0, 1] it is refused.
+        save(&net, &small(&cfg).with_radar_acceleration_share(Some(0.25)), &cfg, &dir.join("share")).unwrap();
+        assert_eq!(load(&dir.join("share"), &cfg, &d).unwrap().1.radar_acceleration_share, Some(0.25));
+        for bad in [-0.1, 1.5] {
+            save(&net, &small(&cfg).with_radar_acceleration_share(Some(bad)), &cfg, &dir.join("share-bad")).unwrap();
+            let e = load(&dir.join("share-bad"), &cfg, &d).unwrap_err();
+            assert!(matches!(&e, Error::Weights(m) if m.contains("radar_acceleration_share")), "{e}");
         }
         // A file of garbage, and a truncated file.
         std::fs::write(dir.join("bad"), b"not a model").unwrap();

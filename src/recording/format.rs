@@ -952,6 +952,7 @@ mod tests {
             score: 0.75,
             class: 0,
             modes: vec![Mode { probability: 1.0, waypoints: vec![Waypoint { t: 0.5, x: 3.0, y: 2.0, sigma_x: 0.2, sigma_y: 0.1, sigma_u: 0.2, sigma_v: 0.1 }] }],
+            radar_acceleration: None,
         };
         let b = encode_result(-5, Ok(std::slice::from_ref(&d)));
         // 8 (t) + 1 (ok) + 4 (n) + 6·8 + 4 + 4 + 8 (p) + 4 (n wp) + 5·8.

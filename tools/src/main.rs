@@ -32,7 +32,9 @@ enum Cmd {
     /// Fig. 4 breakdown plots (radar model against no-radar model).
     Eval(cli::eval::Args),
     /// Fit the Laplace-scale calibration factors of a trained model on calibration scenes (63.2 %
-    /// of the errors within one scale, along and across the heading) and write a calibrated copy.
+    /// of the errors within one scale, along and across the heading) and write a calibrated copy;
+    /// with --radar-acceleration, first the share of the detections' radar acceleration that the
+    /// decode stage adds to their forecasts.
     Calibrate(cli::calibrate::Args),
     /// The paper's radar ablations (history, K and d, radar-grid resolution) by short training
     /// runs on the compact preset, each evaluated on held-out seeds; prints the plan and its cost

@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use liranet_tools::eval::calibration::{TARGET_SHARE, factor, scale_ratios, within_share};
+use liranet_tools::eval::calibration::{TARGET_SHARE, acceleration_share, factor, scale_ratios, within_share};
 use liranet_tools::eval::metrics::threshold_for_recall;
-use liranet_tools::eval::protocol::{collect, match_all, multi_modal};
+use liranet_tools::eval::protocol::{CollectOptions, collect, collect_with, match_all, multi_modal};
 
 use super::{bar, fail, parse_seeds};
 
@@ -29,15 +29,21 @@ pub struct Args {
     /// Output weights file (the same tensors; the factors in its network config).
     #[arg(long)]
     out: PathBuf,
+    /// First fit the decode stage's late radar fusion — the share of each detection's radar
+    /// acceleration added to its forecast (`radar_acceleration_share`) — on the network's own
+    /// forecasts, then the scale factors on the fused ones (two passes over the scenes).
+    #[arg(long)]
+    radar_acceleration: bool,
 }
 
 pub fn run(args: Args) {
-    let Args { model, seeds, seconds, recall, out } = args;
+    let Args { model, seeds, seconds, recall, out, radar_acceleration } = args;
     if !(recall > 0.0 && recall <= 1.0) {
         fail(format!("--recall must be in (0, 1], got {recall}"));
     }
     let seeds = parse_seeds(&seeds).unwrap_or_else(|e| fail(e));
     let (cfg, _) = liranet::model::weights::read_configs(&model).unwrap_or_else(|e| fail(e));
+    let model = if radar_acceleration { fit_acceleration_share(&cfg, &model, &seeds, seconds, recall, &out) } else { model };
     let pb = bar(seeds.len() as u64, "calibration scenes");
     let frames = collect(&cfg, &model, &seeds, seconds, &mut |k| pb.set_position(k as u64)).unwrap_or_else(|e| fail(e));
     pb.finish_and_clear();
@@ -74,4 +80,31 @@ pub fn run(args: Args) {
         net_cfg.scale_calibration.unwrap_or([1.0, 1.0]),
         out.display()
     );
+}
+
+/// The first pass of `--radar-acceleration`: the network's own forecasts on the scenes (no late
+/// fusion), the share fitted on the true positives at the operating point
+/// ([`acceleration_share`]), written with the file's other settings to `out`; returns `out`
+/// (the model the scale factors are then fitted for).
+fn fit_acceleration_share(cfg: &liranet::Config, model: &std::path::Path, seeds: &[u64], seconds: f64, recall: f64, out: &std::path::Path) -> PathBuf {
+    if !cfg.radar.enabled {
+        fail(format!("{}: --radar-acceleration needs a model with radar (this one was trained with radar off)", model.display()));
+    }
+    let pb = bar(seeds.len() as u64, "calibration scenes (network only)");
+    let opts = CollectOptions { network_only: true, ..CollectOptions::default() };
+    let frames = collect_with(cfg, model, seeds, seconds, opts, &mut |k| pb.set_position(k as u64)).unwrap_or_else(|e| fail(e));
+    pb.finish_and_clear();
+    let (scored, tps, ngt) = match_all(&frames, 0.5);
+    let threshold = threshold_for_recall(&scored, ngt, recall);
+    let chosen: Vec<_> = tps.iter().filter(|t| threshold.is_none_or(|th| t.score >= th)).collect();
+    let Some((n, share)) = acceleration_share(&frames, &chosen, cfg.prediction.step_s) else {
+        fail(format!("too few moving true positives with a radar acceleration to fit the share ({} true positives)", chosen.len()))
+    };
+    let device = liranet::model::device::device_for(cfg.device).unwrap_or_else(|e| fail(e));
+    let (net, mut net_cfg) = liranet::model::weights::load(model, cfg, &device).unwrap_or_else(|e| fail(e));
+    let old = net_cfg.radar_acceleration_share;
+    net_cfg.radar_acceleration_share = Some(share);
+    liranet::model::weights::save(&net, &net_cfg, cfg, out).unwrap_or_else(|e| fail(e));
+    println!("radar acceleration: {n} moving true positives with one → share {share:.3} (was {old:?}); wrote {}", out.display());
+    out.to_path_buf()
 }

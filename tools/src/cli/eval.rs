@@ -51,10 +51,15 @@ pub struct Args {
     /// it, `liranet render --recording` draws it).
     #[arg(long, conflicts_with = "nuscenes")]
     recording: Option<PathBuf>,
+    /// Score the network's forecasts as it gives them, without the decode stage's late radar
+    /// fusion (a weights file's `radar_acceleration_share`, set by `liranet calibrate
+    /// --radar-acceleration`): what the network alone reads of radar.
+    #[arg(long)]
+    network_only: bool,
 }
 
 pub fn run(args: Args) {
-    let Args { models, seeds, seconds, plots, out, diagnostics, no_map, nuscenes, ns, recording } = args;
+    let Args { models, seeds, seconds, plots, out, diagnostics, no_map, nuscenes, ns, recording, network_only } = args;
     if let Some(r) = recording {
         // Read it first, so that a file that is not a recording gets that message instead.
         let f = std::fs::File::open(&r).unwrap_or_else(|e| fail(format!("{}: {e}", r.display())));
@@ -96,13 +101,13 @@ pub fn run(args: Args) {
         for (k, st) in &ds.streams {
             for (mi, (path, label, _)) in models.iter().enumerate() {
                 pb.set_message(format!("{}: {label}", st.name));
-                let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics, map };
+                let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics, map, network_only };
                 frames[mi].extend(protocol::collect_nuscenes_scene(&cfgs[mi], path, &ds.db, st, &ro, opts, *k as u64).unwrap_or_else(|e| fail(e)));
                 pb.inc(1);
             }
             if let Some(zi) = zero_idx {
                 pb.set_message(format!("{}: {} (radar zeroed)", st.name, models[zi].1));
-                let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false, map };
+                let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false, map, network_only };
                 zeroed.extend(protocol::collect_nuscenes_scene(&cfgs[zi], &models[zi].0, &ds.db, st, &ro, opts, *k as u64).unwrap_or_else(|e| fail(e)));
                 pb.inc(1);
             }
@@ -114,13 +119,13 @@ pub fn run(args: Args) {
         let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
         for (mi, (path, label, _)) in models.iter().enumerate() {
             pb.set_message(format!("{seed}: {label}"));
-            let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics, map };
+            let opts = protocol::CollectOptions { radar: protocol::RadarInput::AsRecorded, gt_rois: diagnostics, map, network_only };
             frames[mi].extend(protocol::collect_scene(&cfgs[mi], path, &scene, opts).unwrap_or_else(|e| fail(e)));
             pb.inc(1);
         }
         if let Some(zi) = zero_idx {
             pb.set_message(format!("{seed}: {} (radar zeroed)", models[zi].1));
-            let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false, map };
+            let opts = protocol::CollectOptions { radar: protocol::RadarInput::Dropped, gt_rois: false, map, network_only };
             zeroed.extend(protocol::collect_scene(&cfgs[zi], &models[zi].0, &scene, opts).unwrap_or_else(|e| fail(e)));
             pb.inc(1);
         }

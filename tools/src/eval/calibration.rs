@@ -61,6 +61,38 @@ pub fn fit(frames: &[FrameRecord], tps: &[&TruePositive]) -> Option<[f64; 2]> {
     Some([factor(&ru)?, factor(&rv)?])
 }
 
+/// The share `β` of the detections' radar acceleration that the decode stage's late fusion
+/// should add ([`liranet::decode::kinematics`]): on `tps` whose detection has a radar
+/// acceleration `a` and a forecast that moves (the runtime's gate: a final along-heading
+/// displacement ≥ [`liranet::decode::kinematics::MIN_FORECAST_DISPLACEMENT_M`]), the
+/// least-squares factor through zero of the most probable mode's along-heading miss
+/// `(truth − waypoint)·h` on `a · t²/2` over every waypoint with a future (waypoint `k` at
+/// `(k + 1) · step_s`), clamped to `[0, 1]`. Returns `(detections used, β)`; `None` below 10
+/// detections or without any acceleration.
+pub fn acceleration_share(frames: &[FrameRecord], tps: &[&TruePositive], step_s: f64) -> Option<(usize, f64)> {
+    let (mut n, mut xy, mut xx) = (0usize, 0.0f64, 0.0f64);
+    for tp in tps {
+        let d = &frames[tp.frame].dets[tp.det];
+        let gt = &frames[tp.frame].gts[tp.gt];
+        let (Some(a), Some((_, wp))) = (d.radar_acceleration, d.modes.first()) else { continue };
+        let h = [d.bbox.yaw.cos(), d.bbox.yaw.sin()];
+        let along = |p: [f64; 2]| (p[0] - d.bbox.x) * h[0] + (p[1] - d.bbox.y) * h[1];
+        let Some(last) = wp.last() else { continue };
+        if along([last[0], last[1]]).abs() < liranet::decode::kinematics::MIN_FORECAST_DISPLACEMENT_M {
+            continue;
+        }
+        n += 1;
+        for (k, (w, t)) in wp.iter().zip(&gt.future).enumerate() {
+            let Some(t) = t else { continue };
+            let tk = (k + 1) as f64 * step_s;
+            let shift = a * tk * tk / 2.0;
+            xy += ((t[0] - w[0]) * h[0] + (t[1] - w[1]) * h[1]) * shift;
+            xx += shift * shift;
+        }
+    }
+    (n >= 10 && xx > 0.0).then(|| (n, (xy / xx).clamp(0.0, 1.0)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -81,6 +113,39 @@ mod tests {
     }
 
     #[test]
+    fn acceleration_share_by_hand() {
+        // The moving car (10 m/s along +x): forecasts short of the truth by 0.5 · a · t²/2 with a
+        // radar acceleration a = 2 → β = 0.5 exactly. The parked car: a forecast that stays (not
+        // moved by the runtime, so not fitted) with a = 5. 12 frames.
+        let fr = frames(12, |_, gts| {
+            gts.iter()
+                .map(|g| {
+                    let (a, still) = if g.moving { (2.0, false) } else { (5.0, true) };
+                    let wp: Vec<[f64; 4]> = g
+                        .future
+                        .iter()
+                        .enumerate()
+                        .map(|(k, f)| {
+                            let f = f.unwrap();
+                            let t = 0.5 * (k + 1) as f64;
+                            [if still { f[0] } else { f[0] - 0.5 * a * t * t / 2.0 }, f[1], 1.0, 1.0]
+                        })
+                        .collect();
+                    DetRecord { bbox: g.bbox, score: 0.9, actor_scales: vec![[1.0, 1.0]; wp.len()], modes: vec![(1.0, wp)], radar_acceleration: Some(a) }
+                })
+                .collect()
+        });
+        let (_, tps, _) = crate::eval::protocol::match_all(&fr, 0.1);
+        let refs: Vec<&TruePositive> = tps.iter().collect();
+        assert_eq!(refs.len(), 24);
+        let (n, beta) = acceleration_share(&fr, &refs, 0.5).unwrap();
+        assert_eq!(n, 12);
+        assert!((beta - 0.5).abs() < 1e-12, "{beta}");
+        // Fewer than ten moving detections: no fit.
+        assert_eq!(acceleration_share(&fr, &refs[..18], 0.5), None);
+    }
+
+    #[test]
     fn ratios_are_taken_in_the_box_frame() {
         // One detection heading +90° (u = reference +y) at the truth's position, its 3 s
         // waypoint off the truth by (+1, −4) in the reference frame: e_u = −4 along the heading,
@@ -92,7 +157,7 @@ mod tests {
                     let mut bbox = g.bbox;
                     bbox.yaw = std::f64::consts::FRAC_PI_2;
                     let wp: Vec<[f64; 4]> = g.future.iter().map(|f| { let f = f.unwrap(); [f[0] + 1.0, f[1] - 4.0, 9.0, 9.0] }).collect();
-                    DetRecord { bbox, score: 0.9, actor_scales: vec![[2.0, 0.5]; wp.len()], modes: vec![(1.0, wp)] }
+                    DetRecord { bbox, score: 0.9, actor_scales: vec![[2.0, 0.5]; wp.len()], modes: vec![(1.0, wp)], radar_acceleration: None }
                 })
                 .collect()
         });

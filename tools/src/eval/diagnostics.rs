@@ -23,6 +23,7 @@
 //!   positives per run on the empty road.
 
 use liranet::Config;
+use liranet::decode::kinematics;
 
 use super::protocol::{CollectOptions, HISTORY_WINDOW_S, ModelReport, RECALLS, RecallPoint, collect_scene, match_all};
 use super::records::{FrameRecord, GtRecord, TruePositive, eq2_points, eq2_truth, whole_second_indices};
@@ -242,14 +243,12 @@ pub fn acceleration_readout(cfg: &Config, frames: &[FrameRecord], pairs: &[(True
 }
 
 /// Margin around a vehicle's box within which a radar point is taken as its own in
-/// [`radar_speed_samples`], m: the ARS408-21's position errors (0.2 m quantisation, range σ up to
-/// 0.4 m, azimuth σ 0.1–1° near the boresight: ~0.7 m across at 40 m; docs/SIMULATOR.md).
-pub const RADAR_BOX_MARGIN_M: f64 = 1.0;
+/// [`radar_speed_samples`], m: the runtime's ([`kinematics::BOX_MARGIN_M`]).
+pub const RADAR_BOX_MARGIN_M: f64 = kinematics::BOX_MARGIN_M;
 
 /// Smallest |cos| of the angle between a radar point's ray and the vehicle's heading for
-/// [`radar_speed_samples`]: a Doppler measures the speed times that cosine, so near broadside
-/// the quotient amplifies the measurement's noise and quantisation without bound.
-pub const RADAR_MIN_COS: f64 = 0.7;
+/// [`radar_speed_samples`]: the runtime's ([`kinematics::MIN_COS`]).
+pub const RADAR_MIN_COS: f64 = kinematics::MIN_COS;
 
 /// The labelled centre of `history` ((τ, centre), oldest first, τ ≤ 0) at `tau`, linear
 /// between the two labels around it; `None` before the oldest one or without history.
@@ -279,57 +278,16 @@ fn centre_at(history: &[(f64, [f64; 2])], tau: f64) -> Option<[f64; 2]> {
 /// [`RADAR_MIN_COS`] or `|w|` under 0.3 m/s (no direction to read) are left out. Returns, per
 /// vehicle, its `(τ, s)` samples.
 pub fn radar_speed_samples(cfg: &Config, graph: &liranet::features::radar::RadarGraph, gts: &[GtRecord]) -> Vec<Vec<(f64, f64)>> {
-    let m = cfg.radar.sweeps.max(1);
-    let dr = cfg.radar.history_s / m as f64;
-    let pts = &graph.points.data;
-    let sweep_of = &graph.point_sweep.data;
-    // Each sweep window's centre, τ ≤ 0.
-    let taus: Vec<f64> = (0..m).map(|k| -(k as f64 + 0.5) * dr).collect();
-    gts.iter()
-        .map(|g| {
-            let (h, l2, w2) = ([g.bbox.yaw.cos(), g.bbox.yaw.sin()], g.bbox.length / 2.0 + RADAR_BOX_MARGIN_M, g.bbox.width / 2.0 + RADAR_BOX_MARGIN_M);
-            // The box's centre per sweep (None where the labels do not reach back that far).
-            let centres: Vec<Option<[f64; 2]>> = taus.iter().map(|&tau| centre_at(&g.history, tau)).collect();
-            let mut out = Vec::new();
-            for (i, p) in pts.chunks_exact(liranet::features::radar::RADAR_POINT_DIM).enumerate() {
-                let k = sweep_of[i] as usize;
-                let Some(Some(c)) = centres.get(k) else { continue };
-                let (dx, dy) = (p[0] as f64 - c[0], p[1] as f64 - c[1]);
-                if (dx * h[0] + dy * h[1]).abs() > l2 || (-dx * h[1] + dy * h[0]).abs() > w2 {
-                    continue;
-                }
-                let (wx, wy) = (p[3] as f64, p[4] as f64);
-                let (ww, wh) = (wx * wx + wy * wy, wx * h[0] + wy * h[1]);
-                if ww < 0.09 || wh.abs() < RADAR_MIN_COS * ww.sqrt() {
-                    continue;
-                }
-                out.push((taus[k], ww / wh));
-            }
-            out
-        })
-        .collect()
+    let r = kinematics::RadarPoints { points: &graph.points.data, sweep: &graph.point_sweep.data, sweeps: cfg.radar.sweeps.max(1), history_s: cfg.radar.history_s };
+    gts.iter().map(|g| kinematics::speed_samples(&r, &g.bbox, &|tau| centre_at(&g.history, tau))).collect()
 }
 
-/// A vehicle's acceleration from its radar speed samples ([`radar_speed_samples`]): per sweep
-/// (samples of equal τ) the median speed — a ghost or a neighbour's point in the box's margin
-/// moves it little — then the least-squares slope of those medians on τ, m/s². `None` with
-/// samples on fewer than two sweeps or over less than 0.2 s.
+/// A vehicle's acceleration from its radar speed samples ([`radar_speed_samples`]): the
+/// runtime's estimate ([`kinematics::acceleration`]: per sweep the median speed, then the
+/// least-squares slope of those medians on τ, m/s²; `None` with samples on fewer than two sweeps
+/// or over less than 0.2 s).
 pub fn radar_acceleration(samples: &[(f64, f64)]) -> Option<f64> {
-    let mut s = samples.to_vec();
-    s.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let medians: Vec<(f64, f64)> = s
-        .chunk_by(|a, b| (a.0 - b.0).abs() < 1e-9)
-        .map(|g| {
-            let k = g.len();
-            (g[0].0, if k % 2 == 1 { g[k / 2].1 } else { 0.5 * (g[k / 2 - 1].1 + g[k / 2].1) })
-        })
-        .collect();
-    let (lo, hi) = (medians.first()?.0, medians.last()?.0);
-    if medians.len() < 2 || hi - lo < 0.2 - 1e-9 {
-        return None;
-    }
-    let (taus, speeds): (Vec<f64>, Vec<f64>) = medians.into_iter().unzip();
-    slope_of(&taus, &speeds)
+    kinematics::acceleration(samples)
 }
 
 /// The least-squares factor `β` of `y ≈ β · x` through zero (0 when `x` is all zero).
@@ -348,13 +306,7 @@ fn ls_slope(x: &[f64], y: &[f64]) -> Option<f64> {
 
 /// The least-squares slope of `y` on `x` (cov / var); `None` without points or spread.
 fn slope_of(x: &[f64], y: &[f64]) -> Option<f64> {
-    if x.is_empty() || y.len() != x.len() {
-        return None;
-    }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let (mx, my) = (mean(x), mean(y));
-    let var: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
-    (var > 1e-12).then(|| x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum::<f64>() / var)
+    kinematics::slope(x, y)
 }
 
 /// The acceleration read-out of the radar input itself: how much of the 3 s displacement along

@@ -71,7 +71,7 @@ pub fn replay_with(
     radar: RadarInput,
     on_frame: &mut dyn FnMut(&Pipeline, usize, &FrameLabels, RunOutput) -> Result<(), String>,
 ) -> Result<(), String> {
-    replay_selected(cfg, model, scene, decode, radar, MapInput::AsRecorded, &ten_hz_after_warmup, on_frame)
+    replay_selected(cfg, model, scene, decode, radar, MapInput::AsRecorded, false, &ten_hz_after_warmup, on_frame)
 }
 
 /// The frames the protocol evaluates on a native scene: every second lidar sweep (10 Hz) once
@@ -90,6 +90,7 @@ pub fn replay_selected(
     decode: Option<DecodeConfig>,
     radar: RadarInput,
     map: MapInput,
+    network_only: bool,
     select: &dyn Fn(usize, &FrameLabels, bool) -> bool,
     on_frame: &mut dyn FnMut(&Pipeline, usize, &FrameLabels, RunOutput) -> Result<(), String>,
 ) -> Result<(), String> {
@@ -98,6 +99,7 @@ pub fn replay_selected(
     if let Some(d) = decode {
         p.set_decode_config(d);
     }
+    p.set_radar_acceleration(!network_only);
     let first = scene.labels[0].t_us;
     let warmup = (cfg.history_window_s() * 1e6) as i64;
     if map == MapInput::AsRecorded {
@@ -189,6 +191,9 @@ pub struct CollectOptions {
     pub gt_rois: bool,
     /// Map input (`liranet eval --no-map` withholds it).
     pub map: MapInput,
+    /// The network's forecasts without the decode stage's late radar fusion
+    /// (`liranet eval --network-only`; [`liranet::decode::kinematics`]).
+    pub network_only: bool,
 }
 
 /// A tensor's elements as f32 on the host.
@@ -199,7 +204,7 @@ fn host<const D: usize>(t: burn::prelude::Tensor<D>) -> Result<Vec<f32>, String>
 /// The trajectory header's most probable mode on ROIs at `gts`' boxes, for the frame at `t_us`:
 /// the frame's inputs from the same pipeline ([`Pipeline::inputs`]), batched and run through the
 /// dense network, ROIs at the ground-truth centres and headings, decoded as the runtime decodes
-/// detections' trajectories.
+/// detections' trajectories (with the late radar fusion when `net`'s config has a share).
 pub fn gt_roi_predictions(p: &Pipeline, net: &(LiRaNet, LiRaNetConfig), device: &burn::prelude::Device, t_us: i64, gts: &[GtRecord]) -> Result<Vec<Vec<[f64; 4]>>, String> {
     if gts.is_empty() {
         return Ok(Vec::new());
@@ -224,7 +229,12 @@ fn gt_roi_predictions_on(cfg: &Config, inputs: &liranet::features::BevInputs, ne
     let traj = net.0.trajectories(feats, extent, &rois);
     let (wp, logits) = (host(traj.waypoints)?, host(traj.mode_logits)?);
     let boxes: Vec<(BevBox, f64)> = gts.iter().map(|g| (g.bbox, 1.0)).collect();
-    let dets = decode_trajectories(&boxes, &wp, &logits, net.1.modes, net.1.waypoints, cfg.prediction.step_s, net.1.scale_calibration.unwrap_or([1.0, 1.0]));
+    let mut dets = decode_trajectories(&boxes, &wp, &logits, net.1.modes, net.1.waypoints, cfg.prediction.step_s, net.1.scale_calibration.unwrap_or([1.0, 1.0]));
+    // The decode stage's late radar fusion, as the runtime runs it on its detections (a network
+    // config without the share — `liranet eval --network-only` — leaves the forecasts as given).
+    let g = &inputs.radar;
+    let points = liranet::decode::kinematics::RadarPoints { points: &g.points.data, sweep: &g.point_sweep.data, sweeps: g.sweeps(), history_s: cfg.radar.history_s };
+    liranet::decode::kinematics::fuse(&mut dets, &points, net.1.radar_acceleration_share);
     Ok(dets.iter().map(|d| d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect()).unwrap_or_default()).collect())
 }
 
@@ -236,7 +246,10 @@ fn gt_roi_net(cfg: &Config, model: &std::path::Path, opts: CollectOptions) -> Re
         return Ok(None);
     }
     let device = liranet::model::device::device_for(cfg.device).map_err(|e| e.to_string())?;
-    let net = liranet::model::weights::load(model, cfg, &device).map_err(|e| e.to_string())?;
+    let mut net = liranet::model::weights::load(model, cfg, &device).map_err(|e| e.to_string())?;
+    if opts.network_only {
+        net.1.radar_acceleration_share = None;
+    }
     Ok(Some((net, device)))
 }
 
@@ -267,6 +280,7 @@ fn frame_record(cfg: &Config, p: &Pipeline, net: &GtRoiNet, seed: u64, labels: &
             score: d.score,
             modes: d.modes.iter().map(|m| (m.probability, m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect())).collect(),
             actor_scales: d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.sigma_u, w.sigma_v]).collect()).unwrap_or_default(),
+            radar_acceleration: d.radar_acceleration,
         })
         .collect();
     Ok(FrameRecord { seed, t_us: l.t_us, ego: FrameLabels { t_us: l.t_us, ego_pose: l.ego_pose, objects: Vec::new() }, gts, dets })
@@ -282,7 +296,7 @@ pub fn collect_scene_selected(cfg: &Config, model: &std::path::Path, scene: &Sce
     let mut frames = Vec::new();
     let decode = DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() };
     let net = gt_roi_net(cfg, model, opts)?;
-    replay_selected(cfg, model, scene, Some(decode), opts.radar, opts.map, select, &mut |p, i, _, out| {
+    replay_selected(cfg, model, scene, Some(decode), opts.radar, opts.map, opts.network_only, select, &mut |p, i, _, out| {
         frames.push(frame_record(cfg, p, &net, scene.seed, &scene.labels, i, out)?);
         Ok(())
     })?;
@@ -312,6 +326,7 @@ pub fn collect_nuscenes_scene(
     let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
     p.load_model(model).map_err(|e| e.to_string())?;
     p.set_decode_config(DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() });
+    p.set_radar_acceleration(!opts.network_only);
     let net = gt_roi_net(cfg, model, opts)?;
     let labels = st.frame_labels();
     let warm = nr::warm_keyframes(cfg, st);
@@ -328,10 +343,15 @@ pub fn collect_nuscenes_scene(
 
 /// Replays `model` (with the runtime config it was trained for) over `seeds`.
 pub fn collect(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f64, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrameRecord>, String> {
+    collect_with(cfg, model, seeds, seconds, CollectOptions::default(), progress)
+}
+
+/// As [`collect`], with the replay's options.
+pub fn collect_with(cfg: &Config, model: &std::path::Path, seeds: &[u64], seconds: f64, opts: CollectOptions, progress: &mut dyn FnMut(usize)) -> Result<Vec<FrameRecord>, String> {
     let mut frames = Vec::new();
     for (si, &seed) in seeds.iter().enumerate() {
         let scene = Scene::simulate(&SceneConfig::new(seed, seconds));
-        frames.extend(collect_scene(cfg, model, &scene, CollectOptions::default())?);
+        frames.extend(collect_scene(cfg, model, &scene, opts)?);
         progress(si + 1);
     }
     Ok(frames)
@@ -582,7 +602,7 @@ pub(crate) mod tests {
     }
 
     pub(crate) fn perfect(gts: &[GtRecord]) -> Vec<DetRecord> {
-        gts.iter().map(|g| DetRecord { bbox: g.bbox, score: 0.9, modes: vec![(1.0, g.future.iter().map(|f| { let f = f.unwrap(); [f[0], f[1], 0.5, 0.5] }).collect())], actor_scales: vec![[0.5, 0.5]; g.future.len()] }).collect()
+        gts.iter().map(|g| DetRecord { bbox: g.bbox, score: 0.9, modes: vec![(1.0, g.future.iter().map(|f| { let f = f.unwrap(); [f[0], f[1], 0.5, 0.5] }).collect())], actor_scales: vec![[0.5, 0.5]; g.future.len()], radar_acceleration: None }).collect()
     }
 
     /// The shipped default model, its runtime config and a 1.2 s scene (seed 77); `None`, with
@@ -600,12 +620,14 @@ pub(crate) mod tests {
     #[test]
     fn rois_at_the_detected_boxes_reproduce_the_runtime_trajectories() {
         // The ground-truth-ROI path (inputs → batch → forward → trajectories → decode) with ROIs
-        // placed at the runtime's own detections gives the runtime's trajectories.
+        // placed at the runtime's own detections gives the runtime's trajectories (the network's,
+        // without the decode stage's late radar fusion, which that path does not run).
         let Some((model, cfg, scene)) = shipped_model_and_a_short_scene() else { return };
         let device = liranet::model::device::device_for(cfg.device).unwrap();
-        let net = liranet::model::weights::load(&model, &cfg, &device).unwrap();
+        let mut net = liranet::model::weights::load(&model, &cfg, &device).unwrap();
+        net.1.radar_acceleration_share = None;
         let mut checked = 0;
-        replay_with(&cfg, &model, &scene, None, RadarInput::AsRecorded, &mut |p, _, _, out| {
+        replay_selected(&cfg, &model, &scene, None, RadarInput::AsRecorded, MapInput::AsRecorded, true, &ten_hz_after_warmup, &mut |p, _, _, out| {
             if checked > 0 || out.detections.is_empty() {
                 return Ok(());
             }
@@ -627,6 +649,42 @@ pub(crate) mod tests {
         assert!(checked > 0, "no detection to check");
     }
 
+    /// The late radar fusion as the runtime runs it: with the shipped model's share, every
+    /// detection's forecast is the network-only forecast moved by `share · a · t²/2` along its
+    /// heading (`kinematics::apply_acceleration`, a its radar acceleration); the boxes, scores
+    /// and scales are the network-only run's; some detection has an acceleration and moves.
+    #[test]
+    fn late_fusion_moves_the_network_forecasts_by_the_share() {
+        let Some((model, cfg, scene)) = shipped_model_and_a_short_scene() else { return };
+        let (_, net_cfg) = liranet::model::weights::read_configs(&model).unwrap();
+        let Some(share) = net_cfg.radar_acceleration_share else {
+            eprintln!("skipped: the shipped model has no radar_acceleration_share");
+            return;
+        };
+        let mut runs: Vec<Vec<liranet::decode::Detection>> = Vec::new();
+        for network_only in [true, false] {
+            let mut dets = Vec::new();
+            replay_selected(&cfg, &model, &scene, None, RadarInput::AsRecorded, MapInput::AsRecorded, network_only, &ten_hz_after_warmup, &mut |_, _, _, out| {
+                dets.extend(out.detections);
+                Ok(())
+            })
+            .unwrap();
+            runs.push(dets);
+        }
+        assert_eq!(runs[0].len(), runs[1].len());
+        let mut moved = 0;
+        for (plain, fused) in runs[0].iter().zip(&runs[1]) {
+            assert_eq!((plain.bbox, plain.score, plain.radar_acceleration), (fused.bbox, fused.score, fused.radar_acceleration));
+            let mut want = plain.clone();
+            if let Some(a) = plain.radar_acceleration {
+                liranet::decode::kinematics::apply_acceleration(&mut want, a, share);
+            }
+            assert_eq!(want.modes, fused.modes);
+            moved += (want.modes != plain.modes) as usize;
+        }
+        assert!(moved > 0, "no forecast moved in {} detections", runs[0].len());
+    }
+
     /// `MapInput::Withheld` (`liranet eval --no-map`): no run of the replay has a map and the
     /// network's map channels are zero; as recorded, every run has the scene's map (channels
     /// not all zero); and the outputs differ (the map is an input the network reads).
@@ -637,7 +695,7 @@ pub(crate) mod tests {
         for map in [MapInput::AsRecorded, MapInput::Withheld] {
             let mut runs = Vec::new();
             let decode = DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() };
-            replay_selected(&cfg, &model, &scene, Some(decode), RadarInput::AsRecorded, map, &ten_hz_after_warmup, &mut |p, _, _, out| {
+            replay_selected(&cfg, &model, &scene, Some(decode), RadarInput::AsRecorded, map, false, &ten_hz_after_warmup, &mut |p, _, _, out| {
                 let inputs = p.inputs(out.t_ref_us).map_err(|e| e.to_string())?;
                 let any_map = inputs.map.data.iter().any(|&v| v != 0.0);
                 runs.push((out.info.map_present, any_map, out.detections.iter().map(|d| (d.bbox.x, d.score)).collect()));

@@ -57,6 +57,9 @@ pub struct DetRecord {
     /// The most probable mode's Laplace scales along and across the box's heading `[b_u, b_v]`
     /// per waypoint (what the calibration factors multiply).
     pub actor_scales: Vec<[f64; 2]>,
+    /// The detection's radar acceleration along its heading, m/s² (the runtime's
+    /// [`liranet::decode::Detection::radar_acceleration`]).
+    pub radar_acceleration: Option<f64>,
 }
 
 /// One evaluated frame.
