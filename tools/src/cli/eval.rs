@@ -156,6 +156,16 @@ pub fn run(args: Args) {
         ),
         _ => format!("Held-out seeds {:?}, {} s each, 10 Hz frames after the history warm-up{}", seeds, seconds, if no_map { ", **the map withheld** from every model (no map raster set: every run NO_MAP)" } else { "" }),
     };
+    // Which models' forecasts went through the decode stage's late radar fusion, and with what
+    // share (a report says so: the network's own radar fusion and the late step are told apart).
+    let fusion: Vec<String> = models
+        .iter()
+        .filter_map(|(p, l, _)| {
+            let share = liranet::model::weights::read_configs(p).ok()?.1.radar_acceleration_share?;
+            Some(format!("{l}: share {share:.3}{}", if network_only { ", **off** (`--network-only`)" } else { ", on" }))
+        })
+        .collect();
+    let evaluated_on = if fusion.is_empty() { evaluated_on } else { format!("{evaluated_on}. Late radar fusion (the decode stage's radar acceleration, `radar_acceleration_share`): {}", fusion.join("; ")) };
     let mut md = format!(
         "{}. Intervals: 95 % percentile bootstrap over scenes ({} resamples, fixed seed).\n\n### Detection\n\n{}\n### Trajectories at fixed recall (most probable mode; ADE over t = 0, 1, 2, 3 s, FDE at 3 s, metres)\n\n{}\n{}",
         evaluated_on,
