@@ -348,9 +348,19 @@ impl Pipeline {
     /// Turns the decode stage's late radar fusion on or off ([`crate::decode::kinematics`]: the
     /// forecasts moved by the weights file's `radar_acceleration_share` times each detection's
     /// radar acceleration; on by default, and a no-op for a file without the share). For
-    /// diagnostics — the evaluation's network-only figures; not recorded in a recording.
-    pub fn set_radar_acceleration(&self, on: bool) {
+    /// diagnostics — the evaluation's network-only figures. A recording does not carry this
+    /// switch (the C ABI cannot turn it off), so a change while recording is refused, and so is
+    /// a recording started with the fusion off ([`Pipeline::start_recording`]): its replay would
+    /// decode differently.
+    pub fn set_radar_acceleration(&self, on: bool) -> Result<()> {
+        let slot = read(&self.recorder);
+        if let Some(r) = slot.as_ref() {
+            if on != self.radar_acceleration.load(Ordering::Relaxed) {
+                return Err(Error::Recording(format!("cannot switch the late radar fusion {} while recording to {}: a recording does not carry that switch; stop the recording first", if on { "on" } else { "off" }, r.path().display())));
+            }
+        }
         self.radar_acceleration.store(on, Ordering::Relaxed);
+        Ok(())
     }
 
     /// SHA-256 (lowercase hex) of the loaded weights file, when a model is loaded.
@@ -373,6 +383,9 @@ impl Pipeline {
         let mut slot = write(&self.recorder);
         if let Some(r) = slot.as_ref() {
             return Err(Error::Recording(format!("already recording to {}; stop that recording first", r.path().display())));
+        }
+        if !self.radar_acceleration.load(Ordering::Relaxed) {
+            return Err(Error::Recording("the late radar fusion is switched off (set_radar_acceleration(false)); a recording does not carry that switch, so its replay would decode differently: switch it back on before recording".into()));
         }
         let (weights_path, weights_sha256) = match read(&self.model).as_ref() {
             Some(m) => (m.weights_path.display().to_string(), m.weights_sha256.clone()),
@@ -524,6 +537,7 @@ impl Pipeline {
         };
         let t1 = Instant::now();
         let mut detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s, model.net_cfg.scale_calibration.unwrap_or([1.0, 1.0]));
+        const _: () = assert!(radar::RADAR_POINT_DIM == kinematics::POINT_DIM);
         let g = &inputs.radar;
         let points = kinematics::RadarPoints { points: &g.points.data, sweep: &g.point_sweep.data, sweeps: g.sweeps(), history_s: cfg.radar.history_s };
         let share = model.net_cfg.radar_acceleration_share.filter(|_| self.radar_acceleration.load(Ordering::Relaxed));

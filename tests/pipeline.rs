@@ -236,3 +236,25 @@ fn run_without_a_model_says_so_and_with_one_returns_vehicles_with_trajectories()
     assert!(out.timings.network_ms > 0.0);
     std::fs::remove_file(&path).ok();
 }
+
+/// The late radar fusion's switch is not in a recording, so the two exclude each other: no
+/// recording starts with the fusion off, the switch cannot change during one (switching to what
+/// it already is passes), and both work again once the recording stops.
+#[test]
+fn the_late_fusion_switch_and_recordings_exclude_each_other() {
+    let p = Pipeline::new(Config::compact()).unwrap();
+    let path = std::env::temp_dir().join(format!("liranet-fusion-switch-{}.lrec", std::process::id()));
+    p.set_radar_acceleration(false).unwrap();
+    let e = p.start_recording(&path).unwrap_err();
+    assert!(e.to_string().contains("late radar fusion is switched off"), "{e}");
+    assert!(p.recording_path().is_none());
+    p.set_radar_acceleration(true).unwrap();
+    p.start_recording(&path).unwrap();
+    let e = p.set_radar_acceleration(false).unwrap_err();
+    assert!(e.to_string().contains("while recording"), "{e}");
+    p.set_radar_acceleration(true).unwrap();
+    p.stop_recording().unwrap();
+    p.set_radar_acceleration(false).unwrap();
+    p.set_radar_acceleration(true).unwrap();
+    let _ = std::fs::remove_file(&path);
+}

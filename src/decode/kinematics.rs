@@ -39,6 +39,10 @@ pub const MAX_ACCELERATION: f64 = 8.0;
 /// the model holds still: it is not moved.
 pub const MIN_FORECAST_DISPLACEMENT_M: f64 = 0.5;
 
+/// Width of a point's row in [`RadarPoints::points`] (the radar graph's point features; the
+/// pipeline asserts at compile time that the features stage's width is this one).
+pub const POINT_DIM: usize = 5;
+
 /// The radar graph's points as the decode stage reads them.
 #[derive(Debug, Clone, Copy)]
 pub struct RadarPoints<'a> {
@@ -66,10 +70,17 @@ pub fn speed_samples(r: &RadarPoints, b: &BevBox, centre_at: &dyn Fn(f64) -> Opt
     let (l2, w2) = (b.length / 2.0 + BOX_MARGIN_M, b.width / 2.0 + BOX_MARGIN_M);
     let centres: Vec<Option<[f64; 2]>> = (0..r.sweeps).map(|m| centre_at(sweep_time(r.sweeps, r.history_s, m))).collect();
     let mut out = Vec::new();
-    for (p, &m) in r.points.chunks_exact(5).zip(r.sweep) {
+    if !(h[0].is_finite() && h[1].is_finite() && l2.is_finite() && w2.is_finite()) {
+        return out;
+    }
+    for (p, &m) in r.points.chunks_exact(POINT_DIM).zip(r.sweep) {
+        if !p.iter().all(|v| v.is_finite()) {
+            continue;
+        }
         let Some(Some(c)) = usize::try_from(m).ok().and_then(|m| centres.get(m)) else { continue };
         let (dx, dy) = (p[0] as f64 - c[0], p[1] as f64 - c[1]);
-        if (dx * h[0] + dy * h[1]).abs() > l2 || (-dx * h[1] + dy * h[0]).abs() > w2 {
+        // Written so that a non-finite centre or offset is outside, never inside.
+        if !((dx * h[0] + dy * h[1]).abs() <= l2 && (-dx * h[1] + dy * h[0]).abs() <= w2) {
             continue;
         }
         let (wx, wy) = (p[3] as f64, p[4] as f64);
@@ -123,20 +134,27 @@ pub fn forecast_speed(d: &Detection) -> f64 {
 }
 
 /// The detection's radar acceleration along its heading, m/s², clamped to ±[`MAX_ACCELERATION`]:
-/// [`acceleration`] of its [`speed_samples`] with the box moved back at its [`forecast_speed`].
+/// [`acceleration`] of its [`speed_samples`] with the box moved back at its [`forecast_speed`]
+/// (`None` where any of it is not finite).
 pub fn detection_acceleration(r: &RadarPoints, d: &Detection) -> Option<f64> {
     let v = forecast_speed(d);
     let h = [d.bbox.yaw.cos(), d.bbox.yaw.sin()];
     let (x, y) = (d.bbox.x, d.bbox.y);
     let samples = speed_samples(r, &d.bbox, &|tau| Some([x + v * tau * h[0], y + v * tau * h[1]]));
-    acceleration(&samples).map(|a| a.clamp(-MAX_ACCELERATION, MAX_ACCELERATION))
+    acceleration(&samples).filter(|a| a.is_finite()).map(|a| a.clamp(-MAX_ACCELERATION, MAX_ACCELERATION))
 }
 
 /// Moves every mode's waypoints along the detection's heading by `share · a · t²/2`, where the
 /// vehicle is forecast to move (final along-heading displacement ≥
-/// [`MIN_FORECAST_DISPLACEMENT_M`]): never backwards past where it already was — a braking
-/// vehicle stops and stays — along the direction it was forecast to go. Scales are unchanged.
+/// [`MIN_FORECAST_DISPLACEMENT_M`]): a shift backwards (against the direction it was forecast to
+/// go) never takes a waypoint behind the furthest point the shifted forecast already reached —
+/// a braking vehicle stops and stays — nor behind the network's own waypoint; the network's own
+/// forecast is never clamped (a zero shift changes nothing). Scales are unchanged; a non-finite
+/// `a · share` changes nothing.
 pub fn apply_acceleration(d: &mut Detection, a: f64, share: f64) {
+    if !(a * share).is_finite() {
+        return;
+    }
     let h = [d.bbox.yaw.cos(), d.bbox.yaw.sin()];
     let (x0, y0) = (d.bbox.x, d.bbox.y);
     for m in &mut d.modes {
@@ -151,8 +169,8 @@ pub fn apply_acceleration(d: &mut Detection, a: f64, share: f64) {
         for w in &mut m.waypoints {
             let d0 = along(w);
             let shifted = sign * (d0 + share * a * w.t * w.t / 2.0);
-            let kept = shifted.max(reached);
-            reached = kept;
+            let kept = shifted.max(reached.min(sign * d0));
+            reached = reached.max(kept);
             let delta = sign * kept - d0;
             w.x += delta * h[0];
             w.y += delta * h[1];
@@ -211,9 +229,17 @@ mod tests {
                 sw.push(m as i32);
             }
         }
-        // A parked car's points nearby (zero Doppler: never a sample) and a far-away mover.
-        pts.extend_from_slice(&[22.0, 8.0, 5.0, 0.0, 0.0, -20.0, -20.0, 5.0, 3.0, 3.0]);
-        sw.extend_from_slice(&[0, 0]);
+        // Inside the newest sweep's box (at (19.5, 4.75), 0.5 m behind the centre): a point
+        // with no Doppler (below MIN_RADIAL_SPEED: never a sample) and one whose radial-velocity
+        // vector is across the heading (broadside: |cos| < MIN_COS, never a sample); a
+        // non-finite point; and a far-away mover.
+        let across = [-h[1], h[0]];
+        let (bx, by) = (20.0 + 10.0 * -0.05 * h[0] - 0.5 * h[0], 5.0 + 10.0 * -0.05 * h[1] - 0.5 * h[1]);
+        pts.extend_from_slice(&[bx as f32, by as f32, 5.0, 0.1, -0.1]);
+        pts.extend_from_slice(&[bx as f32, by as f32, 5.0, (4.0 * across[0] + 0.5 * h[0]) as f32, (4.0 * across[1] + 0.5 * h[1]) as f32]);
+        pts.extend_from_slice(&[f32::NAN, by as f32, 5.0, 10.0, 0.0]);
+        pts.extend_from_slice(&[-20.0, -20.0, 5.0, 3.0, 3.0]);
+        sw.extend_from_slice(&[0, 0, 0, 0]);
         (pts, sw)
     }
 
@@ -295,6 +321,51 @@ mod tests {
         let want = [2.5, 4.0, 4.5, 4.5, 4.5, 4.5];
         for (x, w) in xs.iter().zip(want) {
             assert!((x - w).abs() < 1e-12, "{xs:?}");
+        }
+    }
+
+    #[test]
+    fn the_filters_drop_still_broadside_and_non_finite_points() {
+        // The same car without its own points: only the extra points remain, none a sample.
+        let (pts, sw) = car_points(1.0);
+        let extra = 15;
+        let r = RadarPoints { points: &pts[extra * POINT_DIM..], sweep: &sw[extra..], sweeps: 5, history_s: 0.5 };
+        let d = det(20.0, 5.0, 30f64.to_radians(), 10.0, 6);
+        let (x, y, h) = (20.0, 5.0, [30f64.to_radians().cos(), 30f64.to_radians().sin()]);
+        // The still and broadside points lie inside the box: without the filters they would count.
+        let inside = |p: &[f32]| {
+            let c = [x + 10.0 * -0.05 * h[0], y + 10.0 * -0.05 * h[1]];
+            let (dx, dy) = (p[0] as f64 - c[0], p[1] as f64 - c[1]);
+            (dx * h[0] + dy * h[1]).abs() <= 2.25 + BOX_MARGIN_M && (-dx * h[1] + dy * h[0]).abs() <= 0.95 + BOX_MARGIN_M
+        };
+        assert!(inside(&r.points[0..5]) && inside(&r.points[5..10]));
+        assert!(speed_samples(&r, &d.bbox, &|tau| Some([x + 10.0 * tau * h[0], y + 10.0 * tau * h[1]])).is_empty());
+        // A detection with a non-finite heading or centre reads nothing; never a NaN acceleration.
+        let (pts, sw) = car_points(1.0);
+        let r = RadarPoints { points: &pts, sweep: &sw, sweeps: 5, history_s: 0.5 };
+        for bad in [det(20.0, 5.0, f64::NAN, 10.0, 6), det(f64::NAN, 5.0, 0.5, 10.0, 6), det(20.0, 5.0, 0.5, f64::INFINITY, 6)] {
+            assert_eq!(detection_acceleration(&r, &bad), None, "{bad:?}");
+        }
+        let mut d2 = det(20.0, 5.0, 0.5, 10.0, 6);
+        let before = d2.clone();
+        apply_acceleration(&mut d2, f64::NAN, 0.3);
+        apply_acceleration(&mut d2, f64::INFINITY, 0.3);
+        assert_eq!(d2, before);
+    }
+
+    #[test]
+    fn a_zero_shift_leaves_even_a_wiggly_forecast_as_it_is() {
+        // The network's forecast goes 0.2 m back first, then forward: a = 0 must not move it, and
+        // a forward shift only adds.
+        let mut d = det(0.0, 0.0, 0.0, 5.0, 6);
+        d.modes[0].waypoints[0].x = -0.2;
+        d.modes[0].waypoints[3].x = d.modes[0].waypoints[2].x - 0.3;
+        let before = d.clone();
+        apply_acceleration(&mut d, 0.0, 1.0);
+        assert_eq!(d, before);
+        apply_acceleration(&mut d, 1.0, 0.5);
+        for (p, q) in d.modes[0].waypoints.iter().zip(&before.modes[0].waypoints) {
+            assert!((p.x - q.x - 0.25 * p.t * p.t).abs() < 1e-12 && p.y == q.y, "{p:?} vs {q:?}");
         }
     }
 

@@ -226,7 +226,7 @@ pub fn run(args: Args) {
         eprintln!("diagnostics: simulating the probe scenes");
         let probes = dg::probe_scenes();
         let z = zero_idx.zip(zrep.as_ref()).map(|(zi, r)| (zi, r, zeroed.as_slice()));
-        md.push_str(&dg::section(&dmodels, z, &probes, &mut |m| eprintln!("diagnostics: {m}")).unwrap_or_else(|e| fail(e)));
+        md.push_str(&dg::section(&dmodels, z, &probes, network_only, &mut |m| eprintln!("diagnostics: {m}")).unwrap_or_else(|e| fail(e)));
     }
     println!("{md}");
     if let Some(o) = out {

@@ -74,7 +74,7 @@ pub fn acceleration_share(frames: &[FrameRecord], tps: &[&TruePositive], step_s:
     for tp in tps {
         let d = &frames[tp.frame].dets[tp.det];
         let gt = &frames[tp.frame].gts[tp.gt];
-        let (Some(a), Some((_, wp))) = (d.radar_acceleration, d.modes.first()) else { continue };
+        let (Some(a), Some((_, wp))) = (d.radar_acceleration.filter(|a| a.is_finite()), d.modes.first()) else { continue };
         let h = [d.bbox.yaw.cos(), d.bbox.yaw.sin()];
         let along = |p: [f64; 2]| (p[0] - d.bbox.x) * h[0] + (p[1] - d.bbox.y) * h[1];
         let Some(last) = wp.last() else { continue };
@@ -114,13 +114,20 @@ mod tests {
 
     #[test]
     fn acceleration_share_by_hand() {
-        // The moving car (10 m/s along +x): forecasts short of the truth by 0.5 · a · t²/2 with a
-        // radar acceleration a = 2 → β = 0.5 exactly. The parked car: a forecast that stays (not
-        // moved by the runtime, so not fitted) with a = 5. 12 frames.
+        // The moving car (10 m/s along +x), detected with a heading of 0.3 rad: forecasts short of
+        // the truth by 0.5 · a · t²/2 along that heading with a radar acceleration a = 2 → β = 0.5
+        // exactly (the misses are taken along the detection's heading, both components). The
+        // parked car: a forecast that stays (not moved by the runtime, so not fitted) with a = 5.
+        // 12 frames.
+        let yaw = 0.3f64;
         let fr = frames(12, |_, gts| {
             gts.iter()
                 .map(|g| {
                     let (a, still) = if g.moving { (2.0, false) } else { (5.0, true) };
+                    let mut bbox = g.bbox;
+                    if !still {
+                        bbox.yaw = yaw;
+                    }
                     let wp: Vec<[f64; 4]> = g
                         .future
                         .iter()
@@ -128,10 +135,11 @@ mod tests {
                         .map(|(k, f)| {
                             let f = f.unwrap();
                             let t = 0.5 * (k + 1) as f64;
-                            [if still { f[0] } else { f[0] - 0.5 * a * t * t / 2.0 }, f[1], 1.0, 1.0]
+                            let s = if still { 0.0 } else { 0.5 * a * t * t / 2.0 };
+                            [f[0] - s * yaw.cos(), f[1] - s * yaw.sin(), 1.0, 1.0]
                         })
                         .collect();
-                    DetRecord { bbox: g.bbox, score: 0.9, actor_scales: vec![[1.0, 1.0]; wp.len()], modes: vec![(1.0, wp)], radar_acceleration: Some(a) }
+                    DetRecord { bbox, score: 0.9, actor_scales: vec![[1.0, 1.0]; wp.len()], modes: vec![(1.0, wp)], radar_acceleration: Some(a) }
                 })
                 .collect()
         });
@@ -143,6 +151,11 @@ mod tests {
         assert!((beta - 0.5).abs() < 1e-12, "{beta}");
         // Fewer than ten moving detections: no fit.
         assert_eq!(acceleration_share(&fr, &refs[..18], 0.5), None);
+        // A non-finite acceleration is left out, not fitted.
+        let mut bad = fr.clone();
+        bad[0].dets[0].radar_acceleration = Some(f64::NAN);
+        let (n, beta) = acceleration_share(&bad, &refs, 0.5).unwrap();
+        assert!(n == 11 && (beta - 0.5).abs() < 1e-12, "{n} {beta}");
     }
 
     #[test]

@@ -511,8 +511,8 @@ pub struct ProbeResult {
 }
 
 /// Runs `model` over a probe scene and measures the forecast of the scripted car (instance 1).
-pub fn probe(cfg: &Config, model: &std::path::Path, scene: &Scene, threshold: f64) -> Result<ProbeResult, String> {
-    let frames = collect_scene(cfg, model, scene, CollectOptions::default())?;
+pub fn probe(cfg: &Config, model: &std::path::Path, scene: &Scene, threshold: f64, network_only: bool) -> Result<ProbeResult, String> {
+    let frames = collect_scene(cfg, model, scene, CollectOptions { network_only, ..CollectOptions::default() })?;
     let last = cfg.waypoints() - 1;
     let mut r = ProbeResult { frames: frames.len(), threshold, ..Default::default() };
     let (mut fc, mut tr, mut he, mut sc, mut above, mut above_default) = (0.0, 0.0, 0.0, 0.0, 0usize, 0usize);
@@ -579,7 +579,7 @@ pub type Model<'a> = (&'a Config, &'a std::path::Path, &'a ModelReport, &'a [Fra
 /// The `--diagnostics` section of the report. `models` are every evaluated model (the first
 /// one's records give the ground truth for the ceiling); `zeroed` is the radar model (index into
 /// `models`) replayed without radar; `probes` the scenes of [`probe_scenes`].
-pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRecord])>, probes: &[(String, Scene)], log: &mut dyn FnMut(&str)) -> Result<String, String> {
+pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRecord])>, probes: &[(String, Scene)], network_only: bool, log: &mut dyn FnMut(&str)) -> Result<String, String> {
     let mut md = String::from("\n## Diagnostics\n");
     let Some(first) = models.first() else { return Ok(md) };
     let cfg = first.0;
@@ -672,7 +672,7 @@ pub fn section(models: &[Model], zeroed: Option<(usize, &ModelReport, &[FrameRec
             let thr = m.2.recall_points[0].threshold.unwrap_or(super::protocol::EVAL_SCORE_THRESHOLD);
             for (name, sc) in probes {
                 log(&format!("probe {name} with {}", m.2.label));
-                let r = probe(m.0, m.1, sc, thr)?;
+                let r = probe(m.0, m.1, sc, thr, network_only)?;
                 if name.starts_with("empty") {
                     let road = if name.contains("no map") { "no map, no buildings" } else { "map and buildings" };
                     fp.push_str(&format!("| {} | {road} | {:.2} (thr. {:.2}) | {:.2} |\n", m.2.label, r.above_threshold, thr, r.above_default));

@@ -99,7 +99,7 @@ pub fn replay_selected(
     if let Some(d) = decode {
         p.set_decode_config(d);
     }
-    p.set_radar_acceleration(!network_only);
+    p.set_radar_acceleration(!network_only).map_err(|e| e.to_string())?;
     let first = scene.labels[0].t_us;
     let warmup = (cfg.history_window_s() * 1e6) as i64;
     if map == MapInput::AsRecorded {
@@ -326,7 +326,7 @@ pub fn collect_nuscenes_scene(
     let p = Pipeline::new(cfg.clone()).map_err(|e| e.to_string())?;
     p.load_model(model).map_err(|e| e.to_string())?;
     p.set_decode_config(DecodeConfig { score_threshold: EVAL_SCORE_THRESHOLD, ..DecodeConfig::default() });
-    p.set_radar_acceleration(!opts.network_only);
+    p.set_radar_acceleration(!opts.network_only).map_err(|e| e.to_string())?;
     let net = gt_roi_net(cfg, model, opts)?;
     let labels = st.frame_labels();
     let warm = nr::warm_keyframes(cfg, st);
@@ -683,6 +683,38 @@ pub(crate) mod tests {
             moved += (want.modes != plain.modes) as usize;
         }
         assert!(moved > 0, "no forecast moved in {} detections", runs[0].len());
+    }
+
+    /// The runtime's radar acceleration against the simulator's labels (an independent truth):
+    /// on a held-out scene, the matched moving vehicles that accelerate or brake at ≥ 1.5 m/s²
+    /// mostly get a radar acceleration of the same sign along their heading (a sign or frame
+    /// error, or the sweeps taken in the wrong order, would make it mostly the opposite), and on
+    /// average of about the right size.
+    #[test]
+    fn radar_acceleration_follows_the_labels() {
+        let Some((model, cfg, _)) = shipped_model_and_a_short_scene() else { return };
+        let scene = Scene::simulate(&SceneConfig::new(5003, 8.0));
+        let frames = collect_scene(&cfg, &model, &scene, CollectOptions::default()).unwrap();
+        let (_, tps, _) = match_all(&frames, 0.5);
+        let (mut agree, mut n, mut ratio) = (0usize, 0usize, Vec::new());
+        for tp in &tps {
+            let (g, d) = (&frames[tp.frame].gts[tp.gt], &frames[tp.frame].dets[tp.det]);
+            let Some(a) = d.radar_acceleration else { continue };
+            if !g.moving || g.accel.abs() < 1.5 {
+                continue;
+            }
+            // Along the detection's heading: a flipped box reads the opposite sign.
+            let a = a * (d.bbox.yaw - g.bbox.yaw).cos().signum();
+            n += 1;
+            agree += (a.signum() == g.accel.signum()) as usize;
+            ratio.push(a / g.accel);
+        }
+        ratio.sort_by(f64::total_cmp);
+        assert!(n >= 20, "only {n} accelerating vehicles with a radar acceleration");
+        let median = ratio[ratio.len() / 2];
+        eprintln!("{agree} of {n} agree in sign; median ratio to the label {median:.2}");
+        assert!(agree as f64 >= 0.75 * n as f64, "{agree} of {n} agree in sign");
+        assert!((0.5..2.0).contains(&median), "median ratio {median:.2}");
     }
 
     /// `MapInput::Withheld` (`liranet eval --no-map`): no run of the replay has a map and the

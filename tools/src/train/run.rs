@@ -99,8 +99,9 @@ impl InitWeights {
     }
 
     /// The network in the file, on `device`, after checking that it is still the file the
-    /// recipe names and that its shape is `want`'s (the Laplace-scale calibration aside: a
-    /// fine-tune trains the scales themselves, and `liranet calibrate` fits the factors anew).
+    /// recipe names and that its shape is `want`'s (the Laplace-scale calibration and the late
+    /// radar fusion's share aside: a fine-tune trains the scales and the forecasts themselves, and
+    /// `liranet calibrate [--radar-acceleration]` fits both anew).
     fn load(&self, cfg: &RuntimeConfig, want: &LiRaNetConfig, device: &Device) -> Result<LiRaNet, String> {
         // Read once: the bytes hashed are the bytes loaded.
         let bytes = std::fs::read(&self.path).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
@@ -110,6 +111,7 @@ impl InitWeights {
         }
         let (net, mut got) = weights::load_bytes(bytes, &self.path.display().to_string(), cfg, device).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
         got.scale_calibration = None;
+        got.radar_acceleration_share = None;
         let (g, w) = (serde_json::to_value(&got).unwrap(), serde_json::to_value(want).unwrap());
         if g != w {
             let differ: Vec<String> = w.as_object().into_iter().flatten().filter(|(k, v)| g.get(k.as_str()) != Some(v)).map(|(k, v)| format!("{k}: {} (recipe {v})", g.get(k.as_str()).map_or("absent".into(), |x| x.to_string()))).collect();
