@@ -7,7 +7,11 @@ use std::path::PathBuf;
 
 fn main() {
     let crate_dir = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
-    println!("cargo:rerun-if-changed=src/ffi");
+    // cbindgen reads the whole crate (a `pub const` of any module becomes a `#define` unless
+    // cbindgen.toml excludes it), so the header is regenerated on any change under src/, not
+    // only src/ffi: otherwise a local build can keep a stale generated header that the
+    // `header_is_current` test then passes, while a clean build fails it.
+    println!("cargo:rerun-if-changed=src");
     println!("cargo:rerun-if-changed=cbindgen.toml");
     println!("cargo:rerun-if-changed=build.rs");
     // A versioned SONAME (libliranet.so.<major>) so that programs linked against an installed copy
