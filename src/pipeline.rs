@@ -537,9 +537,7 @@ impl Pipeline {
         };
         let t1 = Instant::now();
         let mut detections = decode_trajectories(&boxes, &wp, &logits, model.net_cfg.modes, model.net_cfg.waypoints, cfg.prediction.step_s, model.net_cfg.scale_calibration.unwrap_or([1.0, 1.0]));
-        const _: () = assert!(radar::RADAR_POINT_DIM == kinematics::POINT_DIM);
-        let g = &inputs.radar;
-        let points = kinematics::RadarPoints { points: &g.points.data, sweep: &g.point_sweep.data, sweeps: g.sweeps(), history_s: cfg.radar.history_s };
+        let points = kinematics::RadarPoints::of(&inputs.radar, cfg.radar.history_s);
         let share = model.net_cfg.radar_acceleration_share.filter(|_| self.radar_acceleration.load(Ordering::Relaxed));
         kinematics::fuse(&mut detections, &points, share);
         let t2 = Instant::now();

@@ -19,6 +19,7 @@
 //! left out. The acceleration is the least-squares slope over τ of each sweep's median speed.
 
 use super::{BevBox, Detection};
+use crate::features::radar::{RADAR_POINT_DIM, RadarGraph};
 
 /// Margin around a detection's box within which a radar point is taken as its own, m: the
 /// ARS408-21's position errors (0.2 m quantisation, range σ up to 0.4 m, azimuth σ 0.1–1° near
@@ -39,10 +40,6 @@ pub const MAX_ACCELERATION: f64 = 8.0;
 /// the model holds still: it is not moved.
 pub const MIN_FORECAST_DISPLACEMENT_M: f64 = 0.5;
 
-/// Width of a point's row in [`RadarPoints::points`] (the radar graph's point features; the
-/// pipeline asserts at compile time that the features stage's width is this one).
-pub const POINT_DIM: usize = 5;
-
 /// The radar graph's points as the decode stage reads them.
 #[derive(Debug, Clone, Copy)]
 pub struct RadarPoints<'a> {
@@ -54,6 +51,13 @@ pub struct RadarPoints<'a> {
     pub sweeps: usize,
     /// The radar history window, s (M sweeps cover it evenly).
     pub history_s: f64,
+}
+
+impl<'a> RadarPoints<'a> {
+    /// The points of the features stage's radar graph, its sweeps covering `history_s`.
+    pub fn of(graph: &'a RadarGraph, history_s: f64) -> Self {
+        RadarPoints { points: &graph.points.data, sweep: &graph.point_sweep.data, sweeps: graph.sweeps(), history_s }
+    }
 }
 
 /// The centre `τ ≤ 0` of sweep `m`'s age window, s.
@@ -73,7 +77,7 @@ pub fn speed_samples(r: &RadarPoints, b: &BevBox, centre_at: &dyn Fn(f64) -> Opt
     if !(h[0].is_finite() && h[1].is_finite() && l2.is_finite() && w2.is_finite()) {
         return out;
     }
-    for (p, &m) in r.points.chunks_exact(POINT_DIM).zip(r.sweep) {
+    for (p, &m) in r.points.chunks_exact(RADAR_POINT_DIM).zip(r.sweep) {
         if !p.iter().all(|v| v.is_finite()) {
             continue;
         }
@@ -329,7 +333,7 @@ mod tests {
         // The same car without its own points: only the extra points remain, none a sample.
         let (pts, sw) = car_points(1.0);
         let extra = 15;
-        let r = RadarPoints { points: &pts[extra * POINT_DIM..], sweep: &sw[extra..], sweeps: 5, history_s: 0.5 };
+        let r = RadarPoints { points: &pts[extra * RADAR_POINT_DIM..], sweep: &sw[extra..], sweeps: 5, history_s: 0.5 };
         let d = det(20.0, 5.0, 30f64.to_radians(), 10.0, 6);
         let (x, y, h) = (20.0, 5.0, [30f64.to_radians().cos(), 30f64.to_radians().sin()]);
         // The still and broadside points lie inside the box: without the filters they would count.

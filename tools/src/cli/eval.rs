@@ -87,7 +87,7 @@ pub fn run(args: Args) {
             (p, l, arm)
         })
         .collect();
-    let cfgs: Vec<Config> = models.iter().map(|(p, _, _)| liranet::model::weights::read_configs(p).unwrap_or_else(|e| fail(e)).0).collect();
+    let (cfgs, net_cfgs): (Vec<Config>, Vec<liranet::model::network::LiRaNetConfig>) = models.iter().map(|(p, _, _)| liranet::model::weights::read_configs(p).unwrap_or_else(|e| fail(e))).unzip();
     let zero_idx = if diagnostics { cfgs.iter().position(|c| c.radar.enabled) } else { None };
     let map = if no_map { protocol::MapInput::Withheld } else { protocol::MapInput::AsRecorded };
     let runs_per_seed = models.len() + zero_idx.is_some() as usize;
@@ -160,8 +160,9 @@ pub fn run(args: Args) {
     // share (a report says so: the network's own radar fusion and the late step are told apart).
     let fusion: Vec<String> = models
         .iter()
-        .filter_map(|(p, l, _)| {
-            let share = liranet::model::weights::read_configs(p).ok()?.1.radar_acceleration_share?;
+        .zip(&net_cfgs)
+        .filter_map(|((_, l, _), n)| {
+            let share = n.radar_acceleration_share?;
             Some(format!("{l}: share {share:.3}{}", if network_only { ", **off** (`--network-only`)" } else { ", on" }))
         })
         .collect();

@@ -278,7 +278,8 @@ fn centre_at(history: &[(f64, [f64; 2])], tau: f64) -> Option<[f64; 2]> {
 /// [`RADAR_MIN_COS`] or `|w|` under 0.3 m/s (no direction to read) are left out. Returns, per
 /// vehicle, its `(τ, s)` samples.
 pub fn radar_speed_samples(cfg: &Config, graph: &liranet::features::radar::RadarGraph, gts: &[GtRecord]) -> Vec<Vec<(f64, f64)>> {
-    let r = kinematics::RadarPoints { points: &graph.points.data, sweep: &graph.point_sweep.data, sweeps: cfg.radar.sweeps.max(1), history_s: cfg.radar.history_s };
+    // The config's sweep count (a graph built from points alone, as in the tests, has no pairs).
+    let r = kinematics::RadarPoints { sweeps: cfg.radar.sweeps.max(1), ..kinematics::RadarPoints::of(graph, cfg.radar.history_s) };
     gts.iter().map(|g| kinematics::speed_samples(&r, &g.bbox, &|tau| centre_at(&g.history, tau))).collect()
 }
 
@@ -286,9 +287,7 @@ pub fn radar_speed_samples(cfg: &Config, graph: &liranet::features::radar::Radar
 /// runtime's estimate ([`kinematics::acceleration`]: per sweep the median speed, then the
 /// least-squares slope of those medians on τ, m/s²; `None` with samples on fewer than two sweeps
 /// or over less than 0.2 s).
-pub fn radar_acceleration(samples: &[(f64, f64)]) -> Option<f64> {
-    kinematics::acceleration(samples)
-}
+pub use kinematics::acceleration as radar_acceleration;
 
 /// The least-squares factor `β` of `y ≈ β · x` through zero (0 when `x` is all zero).
 fn share_through_zero(y: &[f64], x: &[f64]) -> f64 {
@@ -305,9 +304,7 @@ fn ls_slope(x: &[f64], y: &[f64]) -> Option<f64> {
 }
 
 /// The least-squares slope of `y` on `x` (cov / var); `None` without points or spread.
-fn slope_of(x: &[f64], y: &[f64]) -> Option<f64> {
-    kinematics::slope(x, y)
-}
+use kinematics::slope as slope_of;
 
 /// The acceleration read-out of the radar input itself: how much of the 3 s displacement along
 /// the heading beyond constant speed (as in [`acceleration_readout`]) a constant-acceleration

@@ -232,8 +232,7 @@ fn gt_roi_predictions_on(cfg: &Config, inputs: &liranet::features::BevInputs, ne
     let mut dets = decode_trajectories(&boxes, &wp, &logits, net.1.modes, net.1.waypoints, cfg.prediction.step_s, net.1.scale_calibration.unwrap_or([1.0, 1.0]));
     // The decode stage's late radar fusion, as the runtime runs it on its detections (a network
     // config without the share — `liranet eval --network-only` — leaves the forecasts as given).
-    let g = &inputs.radar;
-    let points = liranet::decode::kinematics::RadarPoints { points: &g.points.data, sweep: &g.point_sweep.data, sweeps: g.sweeps(), history_s: cfg.radar.history_s };
+    let points = liranet::decode::kinematics::RadarPoints::of(&inputs.radar, cfg.radar.history_s);
     liranet::decode::kinematics::fuse(&mut dets, &points, net.1.radar_acceleration_share);
     Ok(dets.iter().map(|d| d.modes.first().map(|m| m.waypoints.iter().map(|w| [w.x, w.y, w.sigma_x, w.sigma_y]).collect()).unwrap_or_default()).collect())
 }
