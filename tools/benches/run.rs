@@ -174,15 +174,16 @@ fn interleaved(root: &Path, scene: &Scene) {
     };
     let mut sides = [side(true, "liranet-compact.safetensors"), side(false, "liranet-compact-radar-off.safetensors")];
     let mut times = [Vec::with_capacity(frames), Vec::with_capacity(frames)];
-    // Per side: each run's features, network and decode times (ms) and its vehicles.
-    let mut stages: [Vec<[f64; 4]>; 2] = [Vec::with_capacity(frames), Vec::with_capacity(frames)];
+    // Per side: each run's features, network and decode times (ms), its vehicles, and the
+    // features step's parts (buffering, motion, voxelisation, map, radar graph, radar module).
+    let mut stages: [Vec<[f64; 10]>; 2] = [Vec::with_capacity(frames), Vec::with_capacity(frames)];
     let time = |rp: &mut Replayer<'_>| {
         let t = rp.next_frame();
         let t0 = Instant::now();
         let out = black_box(rp.pipeline.run(t).expect("run"));
         let dt = t0.elapsed().as_secs_f64() * 1e3;
-        let tm = &out.timings;
-        (dt, [tm.features_ms, tm.network_ms, tm.decode_ms, out.detections.len() as f64])
+        let (tm, st) = (&out.timings, &out.info.timings);
+        (dt, [tm.features_ms, tm.network_ms, tm.decode_ms, out.detections.len() as f64, tm.buffering_ms, st.motion_ms, st.lidar_ms, st.map_ms, st.radar_graph_ms, st.radar_module_ms])
     };
     for _ in 0..20 {
         time(&mut sides[0]);
@@ -219,6 +220,19 @@ fn interleaved(root: &Path, scene: &Scene) {
         stage(1, 2),
         stage(0, 3),
         stage(1, 3)
+    );
+    println!(
+        "liranet_run_compact interleaved, within (radar on / off): buffering {:.3} / {:.3} ms, motion (lidar + radar) {:.3} / {:.3}, lidar voxelisation {:.3} / {:.3}, map resampling {:.3} / {:.3}, radar graph {:.3}, radar module {:.3} ms",
+        stage(0, 4),
+        stage(1, 4),
+        stage(0, 5),
+        stage(1, 5),
+        stage(0, 6),
+        stage(1, 6),
+        stage(0, 7),
+        stage(1, 7),
+        stage(0, 8),
+        stage(0, 9)
     );
     let dir = root.join("target/criterion/liranet_run_compact");
     std::fs::create_dir_all(&dir).unwrap();

@@ -11,7 +11,8 @@
 //! (A run on the native engine computes the module in the features step instead, beside the
 //! lidar voxelisation; here it runs beside the first stems, as `forward_bev_marked` does.)
 //!
-//! Run: `target/release/examples/radar_share --iters 400`.
+//! Run: `target/release/examples/radar_share --iters 400` (`--as-run`: the network as a run
+//! calls it, the module's output computed beforehand).
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -45,6 +46,11 @@ struct Args {
     /// The boxes' score threshold of both sides (default: each pipeline's own).
     #[arg(long)]
     score_threshold: Option<f64>,
+    /// As `Pipeline::run` runs the network: the radar module's output computed before each
+    /// radar-on run (untimed: a run computes it in the features step) and handed to the dense
+    /// forward, the first stems then one after the other.
+    #[arg(long)]
+    as_run: bool,
     /// Instead: the radar module alone on the radar-on side's graph, per step (`points`,
     /// `bands`), on one thread and on all of rayon's, with the graph's slot count.
     #[arg(long)]
@@ -97,8 +103,16 @@ fn main() {
     let rois_seen = [std::cell::Cell::new(0usize), std::cell::Cell::new(0usize)];
     let run = |s: &Side| {
         let mut marks: Vec<(&'static str, &'static str, Instant)> = Vec::with_capacity(96);
+        let radar = match (args.as_run, s.net.radar()) {
+            (true, Some(m)) if s.inputs.radar.sweeps() > 0 => Some(m.forward_graph(&s.inputs.radar)),
+            _ => None,
+        };
         let t0 = Instant::now();
-        let out = s.net.forward_bev_marked(&s.inputs, &mut |l, o| marks.push((l, o, Instant::now())));
+        let out = if args.as_run {
+            s.net.forward_bev_with_marked(&s.inputs, radar.as_ref(), &mut |l, o| marks.push((l, o, Instant::now())))
+        } else {
+            s.net.forward_bev_marked(&s.inputs, &mut |l, o| marks.push((l, o, Instant::now())))
+        };
         let det = out.det.to_chw();
         marks.push(("det_out", "readback", Instant::now()));
         // Then the rest of the run's network stage: the boxes decoded at the pipeline's
@@ -113,6 +127,9 @@ fn main() {
         marks.push(("header", "forward", Instant::now()));
         rois_seen[(s.inputs.radar.sweeps() == 0) as usize].set(rois.len());
         s.net.recycle(out);
+        if let (Some(m), Some(r)) = (s.net.radar(), radar) {
+            m.recycle(r);
+        }
         let mut prev = t0;
         marks
             .into_iter()
@@ -127,6 +144,7 @@ fn main() {
         run(&sides[0]);
         run(&sides[1]);
     }
+
     let mut samples: [BTreeMap<(&'static str, &'static str), Vec<f64>>; 2] = [BTreeMap::new(), BTreeMap::new()];
     let mut order: Vec<(&'static str, &'static str)> = Vec::new();
     let mut totals = [Vec::new(), Vec::new()];

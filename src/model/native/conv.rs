@@ -345,6 +345,10 @@ impl<'m> Plan<'m> {
     }
 }
 
+/// What [`ConvLayer::forward_into_then`] calls on each stored tile: (first output row, rows,
+/// the tile's destination rows).
+pub type TileHook<'a> = dyn Fn(usize, usize, &mut [f32]) + Sync + 'a;
+
 /// Nearest source index for each output index: burn-flex's own rule (`floor(o · in / out)` in
 /// f64, clamped), so that the two paths pick the same pixels.
 fn nearest_map(input: usize, output: usize) -> Vec<usize> {
@@ -359,14 +363,36 @@ pub fn resize_into(src: View<'_>, h: usize, w: usize, dst: &mut [f32], ldc: usiz
     if h == 0 || w == 0 || src.c == 0 {
         return;
     }
-    let (my, mx) = (nearest_map(src.h, h), nearest_map(src.w, w));
-    for_chunks(&mut dst[..h * w * ldc], w * ldc, |y, row| {
-        let sy = my[y];
-        for (x, &sx) in mx.iter().enumerate() {
-            let s = (sy * src.w + sx) * src.stride + src.off;
-            copy_run(&mut row[x * ldc + off..x * ldc + off + src.c], &src.data[s..s + src.c]);
+    let maps = NearestMaps::new(src, h, w);
+    for_chunks(&mut dst[..h * w * ldc], w * ldc, |y, row| maps.rows_into(src, y, 1, row, ldc, off));
+}
+
+/// The source row and column of each destination row and column of a nearest resize of an
+/// activation to `[h, w]` ([`nearest_map`]'s), for resizing it a band of rows at a time.
+#[derive(Debug, Clone)]
+pub struct NearestMaps {
+    rows: Vec<usize>,
+    cols: Vec<usize>,
+}
+
+impl NearestMaps {
+    /// The maps of `src` resized to `[h, w]`.
+    pub fn new(src: View<'_>, h: usize, w: usize) -> Self {
+        NearestMaps { rows: nearest_map(src.h, h), cols: nearest_map(src.w, w) }
+    }
+
+    /// Destination rows `y0 .. y0 + r` of [`resize_into`] of `src`, into `rows` (those rows of
+    /// the destination, `[r, w, ldc]`): channels `off .. off + src.c` of each pixel.
+    pub fn rows_into(&self, src: View<'_>, y0: usize, r: usize, rows: &mut [f32], ldc: usize, off: usize) {
+        let w = self.cols.len();
+        assert!(off + src.c <= ldc && y0 + r <= self.rows.len() && rows.len() >= r * w * ldc, "resize: destination rows too small");
+        for (row, &sy) in rows.chunks_exact_mut(w * ldc).zip(&self.rows[y0..y0 + r]) {
+            for (x, &sx) in self.cols.iter().enumerate() {
+                let s = (sy * src.w + sx) * src.stride + src.off;
+                copy_run(&mut row[x * ldc + off..x * ldc + off + src.c], &src.data[s..s + src.c]);
+            }
         }
-    });
+    }
 }
 
 /// `dst += nearest(src)` over the whole of `dst` (same channel count).
@@ -541,7 +567,7 @@ impl ConvLayer {
     pub fn forward_into_cat(&self, x: View<'_>, extra: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
         assert!(self.takes_two_parts(x.w), "conv: an input in two parts only for the 3×3 convolutions through a slab");
         let (oh, ow) = self.out_hw(x.h, x.w);
-        self.forward_tiles(x, Some(extra), dst, ldc, off, relu, (oh, ow), true, None);
+        self.forward_tiles(x, Some(extra), dst, ldc, off, relu, (oh, ow), true, None, None);
     }
 
     /// [`Self::forward_into`] with the output nearest-resized to `[dh, dw]` (`to`) as it is
@@ -549,7 +575,16 @@ impl ConvLayer {
     /// output is up-sampled into its block's concatenation writes it there directly, each
     /// computed pixel stored into the destination pixels that pick it.
     pub fn forward_into_resized(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize)) {
-        self.forward_tiles(x, None, dst, ldc, off, relu, to, true, None);
+        self.forward_tiles(x, None, dst, ldc, off, relu, to, true, None, None);
+    }
+
+    /// [`Self::forward_into`] calling `after(y0, r, rows)` on each tile of output rows `y0 ..
+    /// y0 + r` right after it is stored (`rows`: those rows of `dst`, `[r, ow, ldc]`), on the
+    /// thread that computed it: for a copy into the same destination pixels while they are in
+    /// that core's cache (the first scale's radar features beside the map stem's output).
+    pub fn forward_into_then(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, after: &TileHook<'_>) {
+        let (oh, ow) = self.out_hw(x.h, x.w);
+        self.forward_tiles(x, None, dst, ldc, off, relu, (oh, ow), true, None, Some(after));
     }
 
     /// [`Self::forward_into`] on the calling thread alone, tile after tile: for a convolution of
@@ -557,7 +592,7 @@ impl ConvLayer {
     /// crop a task), where splitting its dozen rows across the threads cost more than it gave.
     pub fn forward_into_here(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
         let (oh, ow) = self.out_hw(x.h, x.w);
-        self.forward_tiles(x, None, dst, ldc, off, relu, (oh, ow), false, None);
+        self.forward_tiles(x, None, dst, ldc, off, relu, (oh, ow), false, None, None);
     }
 
     /// [`Self::forward_into`] with output row `y` stored into destination row `rows[y]` (rows
@@ -569,14 +604,14 @@ impl ConvLayer {
         assert!(rows.len() == oh && rows.windows(2).all(|w| w[0] < w[1]), "conv: a map of {} increasing rows for {oh} output rows", rows.len());
         let dh = rows.last().map_or(0, |&r| r as usize + 1);
         let maps = (rows.iter().map(|&r| (r, r + 1)).collect(), (0..ow as u32).map(|c| (c, c + 1)).collect());
-        self.forward_tiles(x, None, dst, ldc, off, relu, (dh, ow), true, Some(maps));
+        self.forward_tiles(x, None, dst, ldc, off, relu, (dh, ow), true, Some(maps), None);
     }
 
     /// The convolution, its tiles on rayon's threads when `parallel`; through `maps` (the
     /// destination rows and columns of each output row and column) when given, else those of a
     /// nearest resize to `to`.
     #[allow(clippy::too_many_arguments, clippy::type_complexity)]
-    fn forward_tiles(&self, x: View<'_>, extra: Option<View<'_>>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize), parallel: bool, maps: Option<(Vec<(u32, u32)>, Vec<(u32, u32)>)>) {
+    fn forward_tiles(&self, x: View<'_>, extra: Option<View<'_>>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, to: (usize, usize), parallel: bool, maps: Option<(Vec<(u32, u32)>, Vec<(u32, u32)>)>, after: Option<&TileHook<'_>>) {
         let cin = x.c + extra.map_or(0, |e| e.c);
         assert_eq!(cin, self.cin, "conv: input has {cin} channels, the layer takes {}", self.cin);
         assert!(extra.is_none_or(|e| (e.h, e.w) == (x.h, x.w)), "conv: the two parts of the input differ in size");
@@ -626,7 +661,10 @@ impl ConvLayer {
                     // The last row's two pad columns are not needed (and would read past the slab).
                     let m = r * wp - 2;
                     let segments = [0, wp * cin, 2 * wp * cin];
-                    product(m, Lhs { a: slab, lda: cin, segments: &segments, k: kr }, &self.w, 0, plan.out(c, y0, r, wp, w), epilogue);
+                    product(m, Lhs { a: slab, lda: cin, segments: &segments, k: kr }, &self.w, 0, plan.out(&mut *c, y0, r, wp, w), epilogue);
+                    if let Some(f) = after {
+                        f(y0, r, c);
+                    }
                 });
             });
             return;
@@ -670,7 +708,10 @@ impl ConvLayer {
                     // row 1.
                     let m = (r - 1) * pq + ow;
                     let segments = [0, (r + 1) * row_len, row_len];
-                    product(m, Lhs { a: slab, lda: 2 * cin, segments: &segments, k: kr }, &self.w, 0, plan.out(c, y0, r, pq, ow), epilogue);
+                    product(m, Lhs { a: slab, lda: 2 * cin, segments: &segments, k: kr }, &self.w, 0, plan.out(&mut *c, y0, r, pq, ow), epilogue);
+                    if let Some(f) = after {
+                        f(y0, r, c);
+                    }
                 });
             });
             return;
@@ -682,7 +723,10 @@ impl ConvLayer {
         if self.k == 1 && self.stride == 1 && self.pad == 0 {
             each_tile(plan.tiles(dst, rows), parallel, |(y0, r, c)| {
                 let a = &x.data[y0 * ow * x.stride + x.off..];
-                product(r * ow, Lhs { a, lda: x.stride, segments: &[0], k: kk }, &self.w, 0, plan.out(c, y0, r, ow, ow), epilogue);
+                product(r * ow, Lhs { a, lda: x.stride, segments: &[0], k: kk }, &self.w, 0, plan.out(&mut *c, y0, r, ow, ow), epilogue);
+                if let Some(f) = after {
+                    f(y0, r, c);
+                }
             });
             return;
         }
@@ -695,7 +739,10 @@ impl ConvLayer {
                 }
                 let col = &mut col[..pixels * kk];
                 self.im2col(x, y0, r, ow, col);
-                product(pixels, Lhs { a: col, lda: kk, segments: &[0], k: kk }, &self.w, 0, plan.out(c, y0, r, ow, ow), epilogue);
+                product(pixels, Lhs { a: col, lda: kk, segments: &[0], k: kk }, &self.w, 0, plan.out(&mut *c, y0, r, ow, ow), epilogue);
+                if let Some(f) = after {
+                    f(y0, r, c);
+                }
             });
         });
     }
@@ -855,6 +902,78 @@ fn padded_row(x: View<'_>, extra: Option<View<'_>>, iy: isize, srow: &mut [f32])
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `forward_into_then`: the same output as `forward_into`, and the hook called once for every
+    /// output row with that row's destination pixels (marked here in a channel the convolution
+    /// does not write), for the stride-1 and stride-2 slab paths and im2col.
+    #[test]
+    fn tile_hook_sees_every_row_once() {
+        for (k, stride, pad, h, w) in [(3, 1, 1, 23, 9), (3, 2, 1, 40, 12), (5, 1, 2, 11, 7)] {
+            let (cin, cout) = (3, 4);
+            let wt: Vec<f32> = (0..cout * cin * k * k).map(|i| ((i * 37 % 11) as f32 - 5.0) * 0.1).collect();
+            let conv = ConvLayer { cin, cout, k, stride, pad, w: Panel::new(&{
+                let mut g = vec![0.0; k * k * cin * cout];
+                for co in 0..cout { for ci in 0..cin { for t in 0..k * k { g[(t * cin + ci) * cout + co] = wt[(co * cin + ci) * k * k + t]; } } }
+                g
+            }, k * k * cin, cout) };
+            let x: Vec<f32> = (0..h * w * cin).map(|i| ((i * 13 % 7) as f32 - 3.0) * 0.25).collect();
+            let view = View { data: &x, h, w, stride: cin, off: 0, c: cin };
+            let (oh, ow) = conv.out_hw(h, w);
+            let ldc = cout + 1;
+            let mut want = vec![0.0f32; oh * ow * ldc];
+            conv.forward_into(view, &mut want, ldc, 0, true);
+            let mut got = vec![0.0f32; oh * ow * ldc];
+            let calls = std::sync::Mutex::new(Vec::new());
+            let hook = |y0: usize, r: usize, rows: &mut [f32]| {
+                assert_eq!(rows.len(), r * ow * ldc, "the hook gets its tile's rows");
+                for (i, px) in rows.chunks_exact_mut(ldc).enumerate() {
+                    px[cout] += (y0 * ow + i) as f32 + 1.0;
+                }
+                calls.lock().unwrap().push((y0, r));
+            };
+            conv.forward_into_then(view, &mut got, ldc, 0, true, &hook);
+            let mut calls = calls.into_inner().unwrap();
+            calls.sort();
+            let mut next = 0;
+            for (y0, r) in calls {
+                assert_eq!(y0, next, "k {k} stride {stride}: tiles cover the rows in order without gaps or overlaps");
+                next = y0 + r;
+            }
+            assert_eq!(next, oh, "k {k} stride {stride}: every row");
+            for (p, (g, e)) in got.chunks_exact(ldc).zip(want.chunks_exact(ldc)).enumerate() {
+                assert_eq!(&g[..cout], &e[..cout], "k {k} stride {stride}: pixel {p}: the convolution as forward_into's");
+                assert_eq!(g[cout], p as f32 + 1.0, "k {k} stride {stride}: pixel {p} marked once, by its own row's call");
+            }
+        }
+    }
+
+    /// `NearestMaps::rows_into` band by band equals `resize_into` of the whole (2× and uneven).
+    #[test]
+    fn nearest_rows_equal_the_whole_resize() {
+        for (sh, sw, h, w) in [(5, 4, 10, 8), (7, 5, 16, 11)] {
+            let c = 3;
+            let src: Vec<f32> = (0..sh * sw * c).map(|i| i as f32).collect();
+            let view = View { data: &src, h: sh, w: sw, stride: c, off: 0, c };
+            let ldc = c + 2;
+            let mut want = vec![-1.0f32; h * w * ldc];
+            resize_into(view, h, w, &mut want, ldc, 1);
+            let maps = NearestMaps::new(view, h, w);
+            let mut got = vec![-1.0f32; h * w * ldc];
+            for y0 in (0..h).step_by(3) {
+                let r = 3.min(h - y0);
+                maps.rows_into(view, y0, r, &mut got[y0 * w * ldc..(y0 + r) * w * ldc], ldc, 1);
+            }
+            assert_eq!(got, want);
+            // And the rule by hand at 2×: destination (y, x) holds source (y / 2, x / 2).
+            if (h, w) == (2 * sh, 2 * sw) {
+                for y in 0..h {
+                    for x in 0..w {
+                        assert_eq!(got[(y * w + x) * ldc + 1], src[((y / 2) * sw + x / 2) * c]);
+                    }
+                }
+            }
+        }
+    }
     use burn::nn::conv::Conv2dConfig;
     use burn::prelude::*;
     use burn::tensor::module::interpolate;

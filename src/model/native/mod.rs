@@ -30,12 +30,14 @@ mod conv;
 mod gemm;
 mod header;
 mod radar;
+mod small;
 
 pub use conv::{Act, ConvLayer, Pool, View};
 pub use header::{HeaderOutput, NativeHeader};
 pub use radar::NativeRadar;
 
-use conv::{add_resized, copy_run, relu, resize_into};
+use conv::{NearestMaps, add_resized, copy_run, relu, resize_into};
+use small::SmallConv;
 
 use super::network::LiRaNet;
 use crate::features::BevInputs;
@@ -153,6 +155,9 @@ pub struct NativeDense {
     map: [Layer; 3],
     radar: Option<NativeRadar>,
     radar_down: Vec<Layer>,
+    /// The radar down-convolutions on the direct path ([`SmallConv`]; empty when they are too
+    /// wide for it, then `radar_down` runs them).
+    radar_small: Vec<SmallConv>,
     block1: Block,
     down2: Layer,
     block2: Block,
@@ -175,6 +180,16 @@ enum RadarIn<'a> {
     Ready(&'a Act),
     /// The module on this graph, run here beside the first stems (the graph checked there too).
     Graph(&'a NativeRadar, &'a crate::features::radar::RadarGraph),
+}
+
+/// The input of a radar down-convolution.
+#[derive(Clone, Copy)]
+enum RadarDown<'a> {
+    /// At the previous scale's size.
+    Full(View<'a>),
+    /// At half the previous scale's size (the module's output on the compact preset's radar
+    /// grid), standing for its 2× nearest up-sampling ([`SmallConv::rows_into`], `upsampled`).
+    Upsampled(View<'a>),
 }
 
 /// The dense network's outputs, channels-last.
@@ -207,6 +222,7 @@ impl NativeDense {
             })
         };
         let radar_down = p.radar_down.iter().map(|c| layer(*c, true)).collect::<Option<Vec<_>>>()?;
+        let radar_small = p.radar_down.iter().map(|c| SmallConv::from_burn(c)).collect::<Option<Vec<_>>>().unwrap_or_default();
         let radar_channels = radar_down.first().map_or(0, |l| l.conv.cin);
         let radar = match p.radar {
             Some(m) => Some(NativeRadar::from_burn(m)?),
@@ -238,6 +254,7 @@ impl NativeDense {
             map: three(p.map, true)?,
             radar,
             radar_down,
+            radar_small,
             block1: block(p.block1)?,
             down2: layer(p.down2, true)?,
             block2: block(p.block2)?,
@@ -266,34 +283,58 @@ impl NativeDense {
     /// each modality's stem convolves its own part of the previous scale into its slice (the
     /// lidar and map parts in `prev`, the radar part `radar` in `prev` or kept apart; marked as
     /// one step, `("scale2" | "scale3", "stems")`).
-    fn next_scale(&self, i: usize, prev: &Act, radar: Option<View<'_>>, mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
-        let r = radar.map_or(0, |v| v.c);
+    fn next_scale(&self, i: usize, prev: &Act, radar: Option<RadarDown<'_>>, mark: &mut dyn FnMut(&'static str, &'static str)) -> Act {
+        let r = radar.map_or(0, |v| match v {
+            RadarDown::Full(v) | RadarDown::Upsampled(v) => v.c,
+        });
         let (lp, mp) = (self.lidar[i - 1].conv.cout, self.map[i - 1].conv.cout);
         let (lc, mc) = (self.lidar[i].conv.cout, self.map[i].conv.cout);
         let (h, w) = self.lidar[i].out_hw(prev.h, prev.w);
         // Every channel written by one of the stems.
         let mut x = self.pool.act(h, w, lc + mc + r);
-        // The map stem and the radar convolution (a few channels: a few MFLOP, too little to
-        // split across the threads without waiting on the split more than computing) on one
-        // thread, into a small activation of their own, beside the lidar stem's tiles on the
-        // others; then copied into their slice of the concatenation.
-        let mut side = self.pool.act(h, w, mc + r);
+        // The map stem on one thread, into a small activation of its own, beside the lidar
+        // stem's tiles on the others; then copied into its slice of the concatenation. The
+        // radar down-convolution (4 → 4 channels on the compact preset) runs in the lidar stem's
+        // tiles, each tile's rows right after it stores them ([`SmallConv::rows_into`]): run
+        // after the map stem on that one thread (as until 2026-12-25) it held the lidar tiles'
+        // last round up by its whole time (`radar_share --as-run`: scale-2 stems +0.06 ms over
+        // the radar-off network's, now +0.00–0.02). A layer the direct path does not take runs
+        // after the map stem as before.
+        let tiled = radar.and_then(|rd| self.radar_small.get(i - 1).map(|s| (rd, s)));
+        let sc = mc + if tiled.is_some() { 0 } else { r };
+        let mut side = self.pool.act(h, w, sc);
+        let ldc = x.c;
         rayon::join(
-            || self.lidar[i].forward_into(prev.slice(0, lp), &mut x, 0),
+            || match tiled {
+                Some((rd, small)) => {
+                    let (v, up) = match rd {
+                        RadarDown::Full(v) => (v, false),
+                        RadarDown::Upsampled(v) => (v, true),
+                    };
+                    assert_eq!(SmallConv::out_hw_of(v, up), (h, w), "the radar down-convolution's output differs from the lidar stem's");
+                    let (lidar, relu) = (&self.lidar[i], self.radar_down[i - 1].relu);
+                    let into = |y0: usize, rows: usize, dst: &mut [f32]| small.rows_into(v, up, y0, rows, dst, ldc, lc + mc, relu);
+                    lidar.conv.forward_into_then(prev.slice(0, lp), &mut x.data, ldc, 0, lidar.relu, &into);
+                }
+                None => self.lidar[i].forward_into(prev.slice(0, lp), &mut x, 0),
+            },
             || {
                 let (ldc, map) = (side.c, &self.map[i]);
                 map.conv.forward_into_here(prev.slice(lp, mp), &mut side.data, ldc, 0, map.relu);
-                if let Some(radar) = radar {
-                    let down = &self.radar_down[i - 1];
-                    down.conv.forward_into_here(radar, &mut side.data, ldc, mc, down.relu);
+                match radar.filter(|_| tiled.is_none()) {
+                    Some(RadarDown::Full(v)) => {
+                        let down = &self.radar_down[i - 1];
+                        down.conv.forward_into_here(v, &mut side.data, ldc, mc, down.relu);
+                    }
+                    Some(RadarDown::Upsampled(_)) => unreachable!("an up-sampled radar input only goes to the direct path"),
+                    None => {}
                 }
             },
         );
-        let ldc = x.c;
         // (`copy_run`: a fixed-size copy for the usual widths, 8 + 4 on the compact preset, not a
         // `memcpy` call a pixel.)
-        for (d, s) in x.data.chunks_exact_mut(ldc).zip(side.data.chunks_exact(mc + r)) {
-            copy_run(&mut d[lc..], s);
+        for (d, s) in x.data.chunks_exact_mut(ldc).zip(side.data.chunks_exact(sc)) {
+            copy_run(&mut d[lc..lc + sc], s);
         }
         self.pool.give_act(side);
         const NAMES: [&str; 2] = ["scale2", "scale3"];
@@ -325,6 +366,14 @@ impl NativeDense {
     /// computes it in the features step); without it, as [`Self::forward_bev`].
     pub fn forward_bev_with(&self, inputs: &BevInputs, radar: Option<&Act>) -> DenseOutput {
         self.forward_inputs(inputs, radar, &mut |_, _| {})
+    }
+
+    /// [`Self::forward_bev_with`] calling `mark(layer, op)` as each step ends
+    /// ([`Self::forward_bev_marked`]'s steps; with `radar` given, the first stems one after the
+    /// other as `Pipeline::run` runs them): for `tools/examples/radar_share.rs --as-run`.
+    #[doc(hidden)]
+    pub fn forward_bev_with_marked(&self, inputs: &BevInputs, radar: Option<&Act>, mark: &mut dyn FnMut(&'static str, &'static str)) -> DenseOutput {
+        self.forward_inputs(inputs, radar, mark)
     }
 
     /// The dense forward of built inputs: the radar features `radar` when given, else the
@@ -388,7 +437,8 @@ impl NativeDense {
             RadarIn::Graph(_, graph) => Some(graph.grid),
         };
         let apart = r > 0 && radar_hw == Some((h1, w1)) && self.block1.b1.conv.takes_two_parts(w1);
-        let mut x1 = pool.act(h1, w1, l1c + m1c + if apart { 0 } else { r }); // every channel written below
+        let n1 = l1c + m1c + if apart { 0 } else { r };
+        let mut x1 = pool.act(h1, w1, n1); // every channel written below
         let ldc1 = x1.c;
         let computed = match radar {
             // The radar module beside the first two stems (neither reads the other's output):
@@ -407,11 +457,28 @@ impl NativeDense {
             _ => {
                 self.lidar[0].conv.forward_sparse_chw(lidar, lidar_chw, &mut x1.data, ldc1, 0, self.lidar[0].relu);
                 mark("lidar_stem1", "sparse_conv");
-                self.map[0].forward_into(xm.view(), &mut x1, l1c);
-                mark("map_stem1", "conv");
+                match radar {
+                    // The radar features resized into their slice of the concatenation by each
+                    // of the map stem's tiles right after it stores its rows (the same pixels,
+                    // still in that core's cache; a pass of its own over the 1.8 MB
+                    // concatenation cost ~0.04 ms).
+                    RadarIn::Ready(ra) if !apart => {
+                        assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
+                        let maps = NearestMaps::new(ra.view(), h1, w1);
+                        let map = &self.map[0];
+                        let into = |y0: usize, rows: usize, dst: &mut [f32]| maps.rows_into(ra.view(), y0, rows, dst, ldc1, l1c + m1c);
+                        map.conv.forward_into_then(xm.view(), &mut x1.data, ldc1, l1c, map.relu, &into);
+                        mark("map_stem1", "conv"); // (the resize included)
+                    }
+                    _ => {
+                        self.map[0].forward_into(xm.view(), &mut x1, l1c);
+                        mark("map_stem1", "conv");
+                    }
+                }
                 None
             }
         };
+        let resized = matches!(radar, RadarIn::Ready(_)) && !apart;
         let ra = match (&radar, &computed) {
             (RadarIn::Ready(a), _) => Some(*a),
             (_, Some((_, a))) => Some(a),
@@ -419,22 +486,26 @@ impl NativeDense {
         };
         if let Some(ra) = ra {
             assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
-            if !apart {
+            if !apart && !resized {
                 resize_into(ra.view(), h1, w1, &mut x1.data, ldc1, l1c + m1c);
                 mark("radar_module", "resize");
             }
         }
+        // radar_down1 reads the module's output at its own size when the first scale is its 2×
+        // up-sampling (the compact preset's 0.25× grid) and the direct path takes the layer.
         let radar1 = match ra {
-            Some(ra) if apart => Some(ra.view()),
-            Some(_) => Some(x1.slice(l1c + m1c, r)),
+            Some(ra) if apart => Some(RadarDown::Full(ra.view())),
+            Some(ra) if !self.radar_small.is_empty() && (2 * ra.h, 2 * ra.w) == (h1, w1) => Some(RadarDown::Upsampled(ra.view())),
+            Some(_) => Some(RadarDown::Full(x1.slice(l1c + m1c, r))),
             None => None,
         };
         let x2 = self.next_scale(1, &x1, radar1, mark);
         let (l2c, m2c) = (self.lidar[1].conv.cout, self.map[1].conv.cout);
-        let x3 = self.next_scale(2, &x2, (r > 0).then(|| x2.slice(l2c + m2c, r)), mark);
+        let x3 = self.next_scale(2, &x2, (r > 0).then(|| RadarDown::Full(x2.slice(l2c + m2c, r))), mark);
         let give = |a: Act| pool.give_act(a);
         give(xm);
-        let b1 = self.block1.forward(x1.view(), ra.filter(|_| apart).map(|a| a.view()), x2.view(), x3.view(), pool, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], mark);
+        let (n2, n3) = (l2c + m2c + r, self.lidar[2].conv.cout + self.map[2].conv.cout + r);
+        let b1 = self.block1.forward(x1.slice(0, n1), ra.filter(|_| apart).map(|a| a.view()), x2.slice(0, n2), x3.slice(0, n3), pool, ["block1.b1", "block1.b2", "block1.b4a", "block1.b4b", "block1"], mark);
         [x1, x2, x3].into_iter().for_each(give);
         if let Some((module, a)) = computed {
             module.recycle(a);
