@@ -102,15 +102,15 @@ impl SmallConv {
         self.rows_into(x, false, 0, oh, dst, ldc, off, relu);
     }
 
-    /// [`Self::forward_into`] of `x` nearest-up-sampled to `[2h, 2w]`, without building it:
+    /// `forward_into` of `x` nearest-up-sampled to `[2h, 2w]`, without building it:
     /// the output is `h × w` (the folded 2×2 kernel on `x` itself; see the module's text).
     #[cfg(test)]
     pub fn forward_upsampled_into(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool) {
         self.rows_into(x, true, 0, x.h, dst, ldc, off, relu);
     }
 
-    /// Output rows `y0 .. y0 + r` of [`Self::forward_into`] (of
-    /// [`Self::forward_upsampled_into`] when `upsampled`) into `rows`, those rows of the
+    /// Output rows `y0 .. y0 + r` of the convolution of `x` (of its 2× nearest up-sampling
+    /// `[2h, 2w]` when `upsampled`, the output then `h × w`) into `rows`, those rows of the
     /// destination (`[r, ow, ldc]`): for computing them beside another layer's tile of the same
     /// rows ([`super::conv::ConvLayer::forward_into_then`]). Reads only the input rows they reach.
     #[allow(clippy::too_many_arguments)]
