@@ -78,13 +78,15 @@ pub fn speed_samples(r: &RadarPoints, b: &BevBox, centre_at: &dyn Fn(f64) -> Opt
         return out;
     }
     for (p, &m) in r.points.chunks_exact(RADAR_POINT_DIM).zip(r.sweep) {
-        if !p.iter().all(|v| v.is_finite()) {
-            continue;
-        }
         let Some(Some(c)) = usize::try_from(m).ok().and_then(|m| centres.get(m)) else { continue };
         let (dx, dy) = (p[0] as f64 - c[0], p[1] as f64 - c[1]);
-        // Written so that a non-finite centre or offset is outside, never inside.
+        // Written so that a non-finite centre or offset is outside, never inside. (The box test
+        // first: most points are outside, and the finiteness test of the rest then reads only
+        // the few inside.)
         if !((dx * h[0] + dy * h[1]).abs() <= l2 && (-dx * h[1] + dy * h[0]).abs() <= w2) {
+            continue;
+        }
+        if !p.iter().all(|v| v.is_finite()) {
             continue;
         }
         let (wx, wy) = (p[3] as f64, p[4] as f64);

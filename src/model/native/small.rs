@@ -23,8 +23,10 @@ thread_local! {
     static PLANES: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// A 3×3, stride-2, padding-1 convolution of at most [`SmallConv::MAX_CHANNELS`] channels in
-/// and out.
+/// The widest input or output the direct path takes (not `pub`: cbindgen would export it).
+const MAX_CHANNELS: usize = 16;
+
+/// A 3×3, stride-2, padding-1 convolution of at most [`MAX_CHANNELS`] channels in and out.
 #[derive(Debug, Clone)]
 pub struct SmallConv {
     cin: usize,
@@ -40,15 +42,12 @@ pub struct SmallConv {
 }
 
 impl SmallConv {
-    /// The widest input or output this path takes.
-    pub const MAX_CHANNELS: usize = 16;
-
     /// From burn's module; `None` unless it is 3×3, stride 2, padding 1, without groups or
-    /// dilation, with at most [`Self::MAX_CHANNELS`] channels in and out.
+    /// dilation, with at most [`MAX_CHANNELS`] channels in and out.
     pub fn from_burn(conv: &Conv2d) -> Option<SmallConv> {
         let [cout, cin, kh, kw] = conv.weight.val().dims();
         let padded = matches!(conv.padding, PaddingConfig2d::Explicit(1, 1, 1, 1));
-        if (kh, kw) != (3, 3) || conv.stride != [2, 2] || !padded || conv.groups != 1 || conv.dilation != [1, 1] || cin > Self::MAX_CHANNELS || cout > Self::MAX_CHANNELS {
+        if (kh, kw) != (3, 3) || conv.stride != [2, 2] || !padded || conv.groups != 1 || conv.dilation != [1, 1] || cin > MAX_CHANNELS || cout > MAX_CHANNELS {
             return None;
         }
         let w = super::floats(conv.weight.val())?;
