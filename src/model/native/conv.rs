@@ -580,8 +580,9 @@ impl ConvLayer {
 
     /// [`Self::forward_into`] calling `after(y0, r, rows)` on each tile of output rows `y0 ..
     /// y0 + r` right after it is stored (`rows`: those rows of `dst`, `[r, ow, ldc]`), on the
-    /// thread that computed it: for a copy into the same destination pixels while they are in
-    /// that core's cache (the first scale's radar features beside the map stem's output).
+    /// thread that computed it: for work on the same destination rows while they are in that
+    /// core's cache, spread over the tiles as they are (the first scale's radar features copied
+    /// beside the map stem's output; the radar down-convolutions beside the lidar stems').
     pub fn forward_into_then(&self, x: View<'_>, dst: &mut [f32], ldc: usize, off: usize, relu: bool, after: &TileHook<'_>) {
         let (oh, ow) = self.out_hw(x.h, x.w);
         self.forward_tiles(x, None, dst, ldc, off, relu, (oh, ow), true, None, Some(after));
