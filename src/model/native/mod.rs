@@ -440,6 +440,9 @@ impl NativeDense {
         let n1 = l1c + m1c + if apart { 0 } else { r };
         let mut x1 = pool.act(h1, w1, n1); // every channel written below
         let ldc1 = x1.c;
+        // With the module's output given and not kept apart, the map stem's tiles resize it into
+        // the concatenation; computed here (beside the stems), a pass of its own does after.
+        let resize_in_map_stem = matches!(radar, RadarIn::Ready(_)) && !apart;
         let computed = match radar {
             // The radar module beside the first two stems (neither reads the other's output):
             // each is split across the threads, and what one leaves idle (the radar bands'
@@ -462,8 +465,7 @@ impl NativeDense {
                     // of the map stem's tiles right after it stores its rows (the same pixels,
                     // still in that core's cache; a pass of its own over the 1.8 MB
                     // concatenation cost ~0.04 ms).
-                    RadarIn::Ready(ra) if !apart => {
-                        assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
+                    RadarIn::Ready(ra) if resize_in_map_stem => {
                         let maps = NearestMaps::new(ra.view(), h1, w1);
                         let map = &self.map[0];
                         let into = |y0: usize, rows: usize, dst: &mut [f32]| maps.rows_into(ra.view(), y0, rows, dst, ldc1, l1c + m1c);
@@ -478,7 +480,6 @@ impl NativeDense {
                 None
             }
         };
-        let resized = matches!(radar, RadarIn::Ready(_)) && !apart;
         let ra = match (&radar, &computed) {
             (RadarIn::Ready(a), _) => Some(*a),
             (_, Some((_, a))) => Some(a),
@@ -486,7 +487,7 @@ impl NativeDense {
         };
         if let Some(ra) = ra {
             assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
-            if !apart && !resized {
+            if !apart && !resize_in_map_stem {
                 resize_into(ra.view(), h1, w1, &mut x1.data, ldc1, l1c + m1c);
                 mark("radar_module", "resize");
             }

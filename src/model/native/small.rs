@@ -123,51 +123,44 @@ impl SmallConv {
         }
         // Each plane row is `W8` (= ow rounded up to the kernel's [`V`] columns) columns and one
         // more wide, so the kernel's last column block reads zeros past the row's end.
+        //
+        // Up-sampled: local row `lr` is input row `y0 + lr − 1` (zeros above the input) of
+        // channel `ci`, padded by one zero column on the left; local output row `i` at column `j`
+        // reads local rows `i, i + 1` and columns `j, j + 1` (the folded kernel).
+        //
+        // Stride 2: local row `lr` is padded row `2·y0 + lr` = input row `2·y0 + lr − 1` (zeros
+        // outside the input), split: even padded columns `2j` (j = 0 ..= ow, from 0) then odd
+        // ones `2j + 1` (from `ev` = W8 + 1); padded column `q` is input column `q − 1`. Local
+        // output row `i` reads local rows `2i + ky`; its column `j`'s taps kx = 0, 1, 2 read
+        // even[j], odd[j], even[j + 1].
         let w8 = ow.next_multiple_of(V);
+        let ev = w8 + 1;
+        let (rows_per_out, row_len, np) = if upsampled { (1, w8 + 1, r + 1) } else { (2, ev + w8, 2 * r + 1) };
+        let column = |xc: usize| match (upsampled, xc + 1) {
+            (true, q) => q,
+            (false, q) if q % 2 == 0 => q / 2,
+            (false, q) => ev + q / 2,
+        };
+        const UP_TAPS: [(usize, usize); 4] = [(0, 0), (0, 1), (1, 0), (1, 1)];
+        let stride_taps: [(usize, usize); 9] = std::array::from_fn(|t| (t / 3, [0, ev, 1][t % 3]));
+        let (taps, weights): (&[(usize, usize)], _) = if upsampled { (&UP_TAPS, &self.folded_packed) } else { (&stride_taps, &self.w_packed) };
         PLANES.with_borrow_mut(|buf| {
-            if upsampled {
-                // Local row `lr` (input row `y0 + lr − 1`; zeros above the input) of channel
-                // `ci`, padded by one zero column on the left: local output row `i` at column `j`
-                // reads local rows `i, i + 1` and columns `j, j + 1` (the folded kernel).
-                let (row_len, np) = (w8 + 1, r + 1);
-                buf.clear();
-                buf.resize(self.cin * np * row_len, 0.0);
-                for lr in 0..np {
-                    let Some(y) = (y0 + lr).checked_sub(1) else { continue };
-                    for xc in 0..x.w {
-                        let px = &x.data[(y * x.w + xc) * x.stride + x.off..][..self.cin];
-                        for (ci, &v) in px.iter().enumerate() {
-                            buf[(ci * np + lr) * row_len + 1 + xc] = v;
-                        }
+            buf.clear();
+            buf.resize(self.cin * np * row_len, 0.0);
+            for lr in 0..np {
+                let Some(y) = (rows_per_out * y0 + lr).checked_sub(1).filter(|&y| y < x.h) else { continue };
+                for xc in 0..x.w {
+                    let px = &x.data[(y * x.w + xc) * x.stride + x.off..][..self.cin];
+                    for (ci, &v) in px.iter().enumerate() {
+                        buf[(ci * np + lr) * row_len + column(xc)] = v;
                     }
                 }
-                const TAPS: [(usize, usize); 4] = [(0, 0), (0, 1), (1, 0), (1, 1)];
-                let k = Kernel { planes: buf, np, row_len, rows_per_out: 1, taps: &TAPS, weights: &self.folded_packed, bias: &self.bias_packed, cin: self.cin, cout: self.cout };
-                k.run(self.lanes, r, ow, rows, ldc, off, relu);
-            } else {
-                // Local row `lr` = padded row `2·y0 + lr` = input row `2·y0 + lr − 1` (zeros
-                // outside the input) of channel `ci`, split: even padded columns `2j` (j = 0 ..=
-                // ow, from 0) then odd ones `2j + 1` (from `ev` = W8 + 1); padded column `q` is
-                // input column `q − 1`. Local output row `i` reads local rows `2i + ky`; its
-                // column `j`'s taps kx = 0, 1, 2 read even[j], odd[j], even[j + 1].
-                let ev = w8 + 1;
-                let (row_len, np) = (ev + w8, 2 * r + 1);
-                buf.clear();
-                buf.resize(self.cin * np * row_len, 0.0);
-                for lr in 0..np {
-                    let Some(y) = (2 * y0 + lr).checked_sub(1).filter(|&y| y < x.h) else { continue };
-                    for xc in 0..x.w {
-                        let q = xc + 1;
-                        let at = if q % 2 == 0 { q / 2 } else { ev + q / 2 };
-                        let px = &x.data[(y * x.w + xc) * x.stride + x.off..][..self.cin];
-                        for (ci, &v) in px.iter().enumerate() {
-                            buf[(ci * np + lr) * row_len + at] = v;
-                        }
-                    }
-                }
-                let taps: [(usize, usize); 9] = std::array::from_fn(|t| (t / 3, [0, ev, 1][t % 3]));
-                let k = Kernel { planes: buf, np, row_len, rows_per_out: 2, taps: &taps, weights: &self.w_packed, bias: &self.bias_packed, cin: self.cin, cout: self.cout };
-                k.run(self.lanes, r, ow, rows, ldc, off, relu);
+            }
+            let k = Kernel { planes: buf, np, row_len, rows_per_out, taps, weights, bias: &self.bias_packed, cin: self.cin, cout: self.cout, r, ow, rows, ldc, off, relu };
+            match self.lanes {
+                4 => pulp::Arch::new().dispatch(Lanes::<4>(k)),
+                8 => pulp::Arch::new().dispatch(Lanes::<8>(k)),
+                _ => pulp::Arch::new().dispatch(Lanes::<16>(k)),
             }
         });
     }
@@ -188,38 +181,13 @@ fn fold(w: &[f32], n: usize) -> Vec<f32> {
     folded
 }
 
-/// [`Kernel::run`]'s arguments, for `pulp`'s dispatch.
-struct Dispatch<'a, 'b> {
-    k: &'a Kernel<'b>,
-    lanes: usize,
-    r: usize,
-    ow: usize,
-    rows: &'a mut [f32],
-    ldc: usize,
-    off: usize,
-    relu: bool,
-}
-
-impl pulp::WithSimd for Dispatch<'_, '_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) {
-        let Dispatch { k, lanes, r, ow, rows, ldc, off, relu } = self;
-        match lanes {
-            4 => k.run_n::<4>(r, ow, rows, ldc, off, relu),
-            8 => k.run_n::<8>(r, ow, rows, ldc, off, relu),
-            _ => k.run_n::<16>(r, ow, rows, ldc, off, relu),
-        }
-    }
-}
-
 /// Output columns a kernel step computes.
 const V: usize = 8;
 
-/// The planar input rows and the packed kernel of one [`SmallConv::rows_into`] call: local
-/// output row `i`, column `j` is `bias + Σ_ci Σ_t weights[ci, t] · planes[ci][rows_per_out·i +
-/// taps[t].0][j + taps[t].1]`.
+/// One [`SmallConv::rows_into`] call: its planar input rows, its packed kernel and where the
+/// output goes. Local output row `i`, column `j` is `bias + Σ_ci Σ_t weights[ci, t] ·
+/// planes[ci][rows_per_out·i + taps[t].0][j + taps[t].1]`, stored into `rows` (`[r, ow, ldc]`,
+/// channels `off ..`), ReLU'd when `relu`.
 struct Kernel<'a> {
     planes: &'a [f32],
     np: usize,
@@ -230,19 +198,32 @@ struct Kernel<'a> {
     bias: &'a [f32],
     cin: usize,
     cout: usize,
+    r: usize,
+    ow: usize,
+    rows: &'a mut [f32],
+    ldc: usize,
+    off: usize,
+    relu: bool,
+}
+
+/// [`Kernel::run_n`] with `N` packed output channels, compiled for the SIMD level `pulp` finds
+/// (the column blocks' multiply-adds vectorise).
+struct Lanes<'a, const N: usize>(Kernel<'a>);
+
+impl<const N: usize> pulp::WithSimd for Lanes<'_, N> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        self.0.run_n::<N>();
+    }
 }
 
 impl Kernel<'_> {
-    /// Into `rows` (`[r, ow, ldc]`, channels `off ..`), compiled for the SIMD level `pulp`
-    /// finds (the column blocks' multiply-adds vectorise).
-    #[allow(clippy::too_many_arguments)]
-    fn run(&self, lanes: usize, r: usize, ow: usize, rows: &mut [f32], ldc: usize, off: usize, relu: bool) {
-        pulp::Arch::new().dispatch(Dispatch { k: self, lanes, r, ow, rows, ldc, off, relu });
-    }
-
     /// `N` output channels (the packed width) × [`V`] columns of sums held at once.
     #[inline(always)]
-    fn run_n<const N: usize>(&self, r: usize, ow: usize, rows: &mut [f32], ldc: usize, off: usize, relu: bool) {
+    fn run_n<const N: usize>(self) {
+        let Kernel { r, ow, rows, ldc, off, relu, .. } = self;
         let nt = self.taps.len();
         for i in 0..r {
             let out_row = &mut rows[i * ow * ldc..(i + 1) * ow * ldc];
