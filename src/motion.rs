@@ -52,7 +52,10 @@ pub fn lidar_to_reference(poses: &PoseBuffer, sweep: &StoredLidar, reference: &P
     reference.inverse() * capture_pose(poses, sweep.timestamp_us, &sweep.pose_at_push)
 }
 
-/// Compensates and transforms radar frames into the reference frame, appending to `out`.
+/// Compensates and transforms radar frames into the reference frame, appending to `out`. A
+/// detection whose position or compensated velocity in the reference frame is not finite as an
+/// f32 (finite input, but a pose history implying a speed or a distance past f32's range) is left
+/// out: no cell could take it and no feature could hold it.
 pub fn radar_to_reference(
     poses: &PoseBuffer,
     frames: &[std::sync::Arc<StoredRadar>],
@@ -91,11 +94,17 @@ pub fn radar_to_reference(
             // Only the ray's x and y in the reference frame are used.
             let row = |k: usize| r[(k, 0)] * u_vehicle.x + r[(k, 1)] * u_vehicle.y + r[(k, 2)] * u_vehicle.z;
             let (ux, uy) = (row(0), row(1));
-            out.x.push(p.x as f32);
-            out.y.push(p.y as f32);
+            let (x, y, vx, vy) = (p.x as f32, p.y as f32, (v * ux) as f32, (v * uy) as f32);
+            // Finite in f64 but past f32's range (a pose history whose speed or position is
+            // beyond ~3.4e38): a point that no cell can use and no feature can hold.
+            if !(x.is_finite() && y.is_finite() && vx.is_finite() && vy.is_finite()) {
+                continue;
+            }
+            out.x.push(x);
+            out.y.push(y);
             out.rcs.push(pts.value[i]);
-            out.vx.push((v * ux) as f32);
-            out.vy.push((v * uy) as f32);
+            out.vx.push(vx);
+            out.vy.push(vy);
             out.age_s.push(age);
         }
     }
@@ -214,5 +223,38 @@ mod tests {
         let p_ref = reference.inverse() * Point3::from(p_w);
         assert!(((out.x[0] as f64 - p_ref.x).powi(2) + (out.y[0] as f64 - p_ref.y).powi(2)).sqrt() < 1e-3);
         assert!((out.age_s[0] - 0.2).abs() < 1e-6);
+    }
+
+    /// Poses 10 ms apart whose positions differ by 1e38 m (finite, accepted by the buffer) give a
+    /// sensor speed of ~1e39 m/s, past f32's range: the frame compensated with it loses its
+    /// points (their velocity would be ±∞ as f32); a frame compensated where the ego is still
+    /// keeps its own.
+    #[test]
+    fn a_velocity_past_f32s_range_drops_the_point() {
+        let mut poses = PoseBuffer::new(10_000, 100.0, 0.0);
+        for i in 0..20 {
+            poses.push(us(i as f64 * 0.01), pose_xy_yaw(0.0, 0.0, 0.0)).unwrap();
+        }
+        poses.push(us(0.2), pose_xy_yaw(0.0, 0.0, 0.0)).unwrap();
+        poses.push(us(0.21), pose_xy_yaw(1e38, 0.0, 0.0)).unwrap();
+        let m = mount();
+        let at = |t: f64| {
+            let f = RadarFrame {
+                timestamp_us: us(t),
+                sensor_id: 1,
+                extrinsic: m,
+                points: Points { x: vec![10.0], y: vec![0.0], z: vec![0.0], value: vec![1.5] },
+                radial_velocity: vec![-2.0],
+                compensated: false,
+            };
+            Arc::new(StoredRadar::from_frame(f, pose_xy_yaw(0.0, 0.0, 0.0)))
+        };
+        let reference = poses.pose_at(us(0.1)).unwrap();
+        let mut out = RadarSweepPoints::default();
+        radar_to_reference(&poses, &[at(0.1), at(0.205)], &reference, us(0.21), 0.05, &mut out).unwrap();
+        assert_eq!(out.len(), 1, "the point compensated at 1e39 m/s is left out, the other kept: {out:?}");
+        assert!([out.x[0], out.y[0], out.vx[0], out.vy[0]].iter().all(|v| v.is_finite()));
+        // Still ego: the vector is the raw -2 m/s along the ray (the sensor's boresight, yawed 45°).
+        assert!((out.vx[0].hypot(out.vy[0]) - 2.0).abs() < 1e-4, "{out:?}");
     }
 }
