@@ -95,8 +95,7 @@ pub fn radar_to_reference(
             let row = |k: usize| r[(k, 0)] * u_vehicle.x + r[(k, 1)] * u_vehicle.y + r[(k, 2)] * u_vehicle.z;
             let (ux, uy) = (row(0), row(1));
             let (x, y, vx, vy) = (p.x as f32, p.y as f32, (v * ux) as f32, (v * uy) as f32);
-            // Finite in f64 but past f32's range (a pose history whose speed or position is
-            // beyond ~3.4e38): a point that no cell can use and no feature can hold.
+            // Past f32's range (see the doc above).
             if !(x.is_finite() && y.is_finite() && vx.is_finite() && vy.is_finite()) {
                 continue;
             }
@@ -237,18 +236,7 @@ mod tests {
         }
         poses.push(us(0.2), pose_xy_yaw(0.0, 0.0, 0.0)).unwrap();
         poses.push(us(0.21), pose_xy_yaw(1e38, 0.0, 0.0)).unwrap();
-        let m = mount();
-        let at = |t: f64| {
-            let f = RadarFrame {
-                timestamp_us: us(t),
-                sensor_id: 1,
-                extrinsic: m,
-                points: Points { x: vec![10.0], y: vec![0.0], z: vec![0.0], value: vec![1.5] },
-                radial_velocity: vec![-2.0],
-                compensated: false,
-            };
-            Arc::new(StoredRadar::from_frame(f, pose_xy_yaw(0.0, 0.0, 0.0)))
-        };
+        let at = |t: f64| frame(t, Vector3::new(10.0, 0.0, 0.0), -2.0);
         let reference = poses.pose_at(us(0.1)).unwrap();
         let mut out = RadarSweepPoints::default();
         radar_to_reference(&poses, &[at(0.1), at(0.205)], &reference, us(0.21), 0.05, &mut out).unwrap();
