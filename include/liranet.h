@@ -285,7 +285,9 @@ typedef struct liranet_inputs_info {
   uint32_t radar_sweeps;
   // Distinct radars with a frame (frames with zero detections included) in the radar history.
   uint32_t radar_sensors;
-  // Per radar sweep, detections in its interval.
+  // Per radar sweep, detections (all radars) in its interval, less any whose
+  // motion-compensated position or velocity is not finite as a 32-bit float (a pose history
+  // implying a speed past f32's range): the points the radar features were built from.
   uint64_t radar_points_per_sweep[LIRANET_MAX_SWEEPS];
   // (sweep, cell) pairs with at least one associated radar point.
   uint64_t radar_cells_associated;

@@ -84,7 +84,10 @@ pub struct InputsInfo {
     pub lidar_timestamps_us: Vec<Option<i64>>,
     /// Per lidar slot, points that fell inside the grid.
     pub lidar_points_in_grid: Vec<usize>,
-    /// Per radar sweep, the number of detections (all radars) in its interval.
+    /// Per radar sweep, the number of detections (all radars) in its interval, less any whose
+    /// motion-compensated position or velocity is not finite as an f32 (a pose history implying
+    /// a speed past f32's range; [`crate::motion::radar_to_reference`]): the points the radar
+    /// features were built from.
     pub radar_points_per_sweep: Vec<usize>,
     /// Distinct radar sensor ids with a frame (zero detections included) in the radar history.
     pub radar_sensors: Vec<u32>,

@@ -102,7 +102,9 @@ pub struct liranet_inputs_info {
     pub radar_sweeps: u32,
     /// Distinct radars with a frame (frames with zero detections included) in the radar history.
     pub radar_sensors: u32,
-    /// Per radar sweep, detections in its interval.
+    /// Per radar sweep, detections (all radars) in its interval, less any whose
+    /// motion-compensated position or velocity is not finite as a 32-bit float (a pose history
+    /// implying a speed past f32's range): the points the radar features were built from.
     pub radar_points_per_sweep: [u64; LIRANET_MAX_SWEEPS],
     /// (sweep, cell) pairs with at least one associated radar point.
     pub radar_cells_associated: u64,

@@ -58,6 +58,15 @@ pub struct LiRaNetConfig {
     /// bottleneck of M·C → R → R.
     #[config(default = "None")]
     pub radar_temporal: Option<usize>,
+    /// Whether the radar features join the first scale's concatenation (block 1's first
+    /// branch reads `[lidar | map | radar]`). `false`: they join the second and third scales'
+    /// only. On the paper's 0.25× radar grid the second scale is the radar grid's own
+    /// resolution and the first scale's radar part is its 2× nearest up-sampling, so the
+    /// second scale's branch already sees every radar cell; leaving the first scale out takes
+    /// the radar channels off block 1's largest convolution. Absent (and in files written before
+    /// it existed) = `true` ([`Self::radar_in_first_scale`]).
+    #[config(default = "None")]
+    pub radar_first_scale: Option<bool>,
     /// Lidar stem channels at the three scales.
     #[config(default = "[32, 48, 64]")]
     pub lidar_stem: [usize; 3],
@@ -229,6 +238,8 @@ pub struct LiRaNet {
     waypoints: usize,
     roi_size_m: f64,
     roi_samples: usize,
+    /// [`LiRaNetConfig::radar_first_scale`].
+    radar_first_scale: bool,
 }
 
 /// The convolutions of one inception block, for the native CPU path ([`crate::model::native`]).
@@ -294,12 +305,18 @@ impl LiRaNetConfig {
         }
     }
 
+    /// Whether the radar features join the first scale ([`Self::radar_first_scale`]).
+    pub fn radar_in_first_scale(&self) -> bool {
+        self.radar_first_scale.unwrap_or(true)
+    }
+
     /// Builds the network on `device`.
     pub fn init(&self, device: &Device) -> LiRaNet {
         let [l1, l2, l3] = self.lidar_stem;
         let r = if self.radar_sweeps > 0 { self.radar_channels } else { 0 };
         let m = self.map_stem;
-        let c_in = [l1 + m + r, l2 + m + r, l3 + m + r];
+        let r1 = if self.radar_in_first_scale() { r } else { 0 };
+        let c_in = [l1 + m + r1, l2 + m + r, l3 + m + r];
         let [c1, c2, c3] = self.blocks;
         let f = self.features;
         let s = self.roi_samples;
@@ -339,6 +356,7 @@ impl LiRaNetConfig {
             waypoints: self.waypoints,
             roi_size_m: self.roi_size_m,
             roi_samples: s,
+            radar_first_scale: self.radar_in_first_scale(),
         }
     }
 
@@ -366,7 +384,8 @@ impl LiRaNetConfig {
             f += conv(r, r, 3, s2) + conv(r, r, 3, s3);
         }
         let (b, [c1, c2, c3]) = (self.branch, self.blocks);
-        f += conv(l1 + m + r, b, 3, s1) + conv(l2 + m + r, b, 3, s2) + conv(l3 + m + r, b, 3, s3) + conv(3 * b, c1, 1, s1);
+        let r1 = if self.radar_in_first_scale() { r } else { 0 };
+        f += conv(l1 + m + r1, b, 3, s1) + conv(l2 + m + r, b, 3, s2) + conv(l3 + m + r, b, 3, s3) + conv(3 * b, c1, 1, s1);
         let s4 = half(s3);
         let s5 = half(s4);
         f += conv(c1, c2, 3, s2) + conv(c2, b, 3, s2) + conv(c2, b, 3, s3) + conv(c2, b, 3, s3) + conv(b, b, 3, s4) + conv(3 * b, c2, 1, s2);
@@ -416,6 +435,30 @@ impl LiRaNet {
             roi_size_m: self.roi_size_m,
             roi_samples: self.roi_samples,
         }
+    }
+
+    /// Whether the radar features join the first scale ([`LiRaNetConfig::radar_first_scale`]).
+    pub fn radar_first_scale(&self) -> bool {
+        self.radar_first_scale
+    }
+
+    /// The same network with the radar features left out of the first scale: block 1's first
+    /// branch keeps its weights on the lidar and map channels and drops those on the radar
+    /// channels (the last `radar_channels` of its input); every other weight is unchanged. The
+    /// start of a fine-tune to the narrower shape. `None` when the network has no radar or its
+    /// first scale has none already.
+    pub fn without_first_scale_radar(mut self) -> Option<LiRaNet> {
+        if self.radar.is_none() || !self.radar_first_scale {
+            return None;
+        }
+        let r = self.radar_down.first()?.conv.weight.val().dims()[0];
+        let w = self.block1.b1.conv.weight.val();
+        let [co, ci, kh, kw] = w.dims();
+        let keep = ci.checked_sub(r)?;
+        // (Detached: the slice of a tracked weight is not a leaf, and a parameter must be one.)
+        self.block1.b1.conv.weight = Param::from_tensor(w.slice([0..co, 0..keep, 0..kh, 0..kw]).detach());
+        self.radar_first_scale = false;
+        Some(self)
     }
 
     /// The radar feature module's output for one frame, channels-first `[R, Hr, Wr]` (`None`
@@ -469,7 +512,9 @@ impl LiRaNet {
             let r1 = upsample(radar.forward(input), hw1);
             let r2 = self.radar_down[0].forward(r1.clone());
             let r3 = self.radar_down[1].forward(r2.clone());
-            x1.push(r1);
+            if self.radar_first_scale {
+                x1.push(r1);
+            }
             x2.push(r2);
             x3.push(r3);
         }
@@ -507,7 +552,9 @@ impl LiRaNet {
             on_op("radar_mlp", "upsample");
             let r2 = self.radar_down[0].forward_profiled(r1.clone(), "radar_down1", on_op);
             let r3 = self.radar_down[1].forward_profiled(r2.clone(), "radar_down2", on_op);
-            x1.push(r1);
+            if self.radar_first_scale {
+                x1.push(r1);
+            }
             x2.push(r2);
             x3.push(r3);
         }
@@ -596,6 +643,49 @@ mod tests {
             assert_eq!(out.waypoints.dims(), [2, 1, 6, 4]);
             assert_eq!(out.mode_logits.dims(), [2, 1]);
         }
+    }
+
+    /// Leaving the radar out of the first scale drops block 1's first-branch weights on the
+    /// radar channels and nothing else: with those weights zero in the original, the converted
+    /// network gives the original's outputs; its shape is that of a network built without radar
+    /// in the first scale; its FLOPs are lower by exactly that part of the branch.
+    #[test]
+    fn without_first_scale_radar_drops_block_1s_radar_weights_and_nothing_else() {
+        let d = Device::flex();
+        let cfg = tiny(2); // lidar stem 8 + map stem 4 + radar 4 into block 1's first branch
+        let mut net = cfg.init(&d);
+        let w = net.block1.b1.conv.weight.val();
+        let [co, ci, kh, kw] = w.dims();
+        assert_eq!(ci, 8 + 4 + 4);
+        let mask: Vec<f32> = (0..co * ci * kh * kw).map(|i| if (i / (kh * kw)) % ci >= 12 { 0.0 } else { 1.0 }).collect();
+        net.block1.b1.conv.weight = Param::from_tensor(w * Tensor::<1>::from_floats(mask.as_slice(), &d).reshape([co, ci, kh, kw]));
+        let lidar = Tensor::<4>::random([1, 10, 32, 32], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
+        let map = Tensor::<4>::random([1, 3, 32, 32], burn::tensor::Distribution::Uniform(0.0, 1.0), &d);
+        let mut slots = crate::model::input::RadarSlots::new(1, 2, 8, 8);
+        for cell in [0, 9, 27, 63] {
+            slots.push(0, cell % 2, cell, &[1.0, 2.0, 3.0, 0.5, -0.5, 0.1, 0.2]);
+        }
+        let rf = slots.into_batch(&d);
+        let v = |t: Tensor<4>| t.into_data().try_to_vec::<f32>().unwrap();
+        let max_diff = |a: &[f32], b: &[f32]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0f32, f32::max);
+        let (det, feats) = net.forward(lidar.clone(), Some(&rf), map.clone());
+        let narrow = net.clone().without_first_scale_radar().expect("a radar network with radar in its first scale");
+        assert!(net.radar_first_scale() && !narrow.radar_first_scale());
+        let nw = narrow.block1.b1.conv.weight.val();
+        assert_eq!(nw.dims(), [co, 12, kh, kw]);
+        assert_eq!(nw.into_data().try_to_vec::<f32>().unwrap(), net.block1.b1.conv.weight.val().slice([0..co, 0..12, 0..kh, 0..kw]).into_data().try_to_vec::<f32>().unwrap());
+        let (det_n, feats_n) = narrow.forward(lidar, Some(&rf), map);
+        let (dd, df) = (max_diff(&v(det.clone()), &v(det_n)), max_diff(&v(feats), &v(feats_n)));
+        assert!(dd <= 1e-5 && df <= 1e-5, "detection map differs by {dd}, features by {df}");
+        assert!(v(det).iter().any(|x| x.abs() > 1e-3), "a network that outputs zeros tests nothing");
+        assert_eq!(narrow.num_params(), cfg.clone().with_radar_first_scale(Some(false)).init(&d).num_params());
+        assert_eq!(net.num_params() - narrow.num_params(), co * 4 * kh * kw);
+        assert!(narrow.without_first_scale_radar().is_none(), "a second conversion");
+        assert!(tiny(0).init(&d).without_first_scale_radar().is_none(), "a network without radar");
+        // FLOPs: a 32 × 32 lidar grid, its first scale 16 × 16; the 4 radar channels' part of
+        // the 3 × 3 branch (4 outputs) there.
+        let (wide, thin) = (cfg.flops([32, 32], [8, 8], 1, 0), cfg.with_radar_first_scale(Some(false)).flops([32, 32], [8, 8], 1, 0));
+        assert_eq!(wide - thin, 2 * 4 * 4 * 9 * 16 * 16);
     }
 
     #[test]

@@ -167,6 +167,11 @@ pub struct NativeDense {
     det_hidden: Layer,
     det_out: Layer,
     radar_channels: usize,
+    /// Whether the radar features join the first scale ([`LiRaNetConfig::radar_in_first_scale`]:
+    /// block 1's first branch then reads `[lidar | map | radar]`, else `[lidar | map]`).
+    ///
+    /// [`LiRaNetConfig::radar_in_first_scale`]: crate::model::network::LiRaNetConfig::radar_in_first_scale
+    radar_first_scale: bool,
     header: NativeHeader,
     /// Activation buffers reused from one forward to the next.
     pool: Pool,
@@ -231,6 +236,14 @@ impl NativeDense {
         if radar.as_ref().map_or(0, NativeRadar::output_dim) != radar_channels {
             return None;
         }
+        let lidar_map1 = p.lidar[0].weight.val().dims()[0] + p.map[0].weight.val().dims()[0];
+        let b1_in = p.block1.b1.weight.val().dims()[1];
+        let radar_first_scale = match radar_channels {
+            0 => false,
+            r if b1_in == lidar_map1 + r => true,
+            _ if b1_in == lidar_map1 => false,
+            _ => return None,
+        };
         let header = {
             let hp = net.header_parts();
             let c1 = ConvLayer::from_burn(hp.c1)?;
@@ -264,6 +277,7 @@ impl NativeDense {
             det_hidden: layer(p.det_hidden, true)?,
             det_out: layer(p.det_out, false)?,
             radar_channels,
+            radar_first_scale,
             header,
             pool: Pool::default(),
         })
@@ -425,6 +439,9 @@ impl NativeDense {
         let xm = chw(map, map_chw);
         mark("input", "to_channels_last");
         let r = if matches!(radar, RadarIn::None) { 0 } else { self.radar_channels };
+        // The radar channels of the first scale's concatenation (none when the radar features
+        // join the second and third scales only).
+        let r1 = if self.radar_first_scale { r } else { 0 };
         let (l1c, m1c) = (self.lidar[0].conv.cout, self.map[0].conv.cout);
         // The three scales' concatenations [lidar | map | radar], each stem writing its slice.
         let (h1, w1) = self.lidar[0].out_hw(lidar_chw[1], lidar_chw[2]);
@@ -436,13 +453,13 @@ impl NativeDense {
             RadarIn::Ready(a) => Some((a.h, a.w)),
             RadarIn::Graph(_, graph) => Some(graph.grid),
         };
-        let apart = r > 0 && radar_hw == Some((h1, w1)) && self.block1.b1.conv.takes_two_parts(w1);
-        let n1 = l1c + m1c + if apart { 0 } else { r };
+        let apart = r1 > 0 && radar_hw == Some((h1, w1)) && self.block1.b1.conv.takes_two_parts(w1);
+        let n1 = l1c + m1c + if apart { 0 } else { r1 };
         let mut x1 = pool.act(h1, w1, n1); // every channel written below
         let ldc1 = x1.c;
         // With the module's output given and not kept apart, the map stem's tiles resize it into
         // the concatenation; computed here (beside the stems), a pass of its own does after.
-        let resize_in_map_stem = matches!(radar, RadarIn::Ready(_)) && !apart;
+        let resize_in_map_stem = matches!(radar, RadarIn::Ready(_)) && !apart && r1 > 0;
         let computed = match radar {
             // The radar module beside the first two stems (neither reads the other's output):
             // each is split across the threads, and what one leaves idle (the radar bands'
@@ -487,20 +504,38 @@ impl NativeDense {
         };
         if let Some(ra) = ra {
             assert_eq!(ra.c, r, "radar features have {} channels, the network takes {r}", ra.c);
-            if !apart && !resize_in_map_stem {
+            if r1 > 0 && !apart && !resize_in_map_stem {
                 resize_into(ra.view(), h1, w1, &mut x1.data, ldc1, l1c + m1c);
                 mark("radar_module", "resize");
             }
         }
         // radar_down1 reads the module's output at its own size when the first scale is its 2×
         // up-sampling (the compact preset's 0.25× grid) and the direct path takes the layer.
+        let upsampled = |ra: &Act| !self.radar_small.is_empty() && (2 * ra.h, 2 * ra.w) == (h1, w1);
+        // Without radar in the first scale's concatenation and on another grid, radar_down1
+        // reads the features resized to the first scale on their own.
+        let alone1 = match ra {
+            Some(ra) if r1 == 0 && !upsampled(ra) => {
+                let mut a = pool.act(h1, w1, r);
+                resize_into(ra.view(), h1, w1, &mut a.data, r, 0);
+                mark("radar_module", "resize");
+                Some(a)
+            }
+            _ => None,
+        };
         let radar1 = match ra {
             Some(ra) if apart => Some(RadarDown::Full(ra.view())),
-            Some(ra) if !self.radar_small.is_empty() && (2 * ra.h, 2 * ra.w) == (h1, w1) => Some(RadarDown::Upsampled(ra.view())),
-            Some(_) => Some(RadarDown::Full(x1.slice(l1c + m1c, r))),
+            Some(ra) if upsampled(ra) => Some(RadarDown::Upsampled(ra.view())),
+            Some(_) => Some(match &alone1 {
+                Some(a) => RadarDown::Full(a.view()),
+                None => RadarDown::Full(x1.slice(l1c + m1c, r)),
+            }),
             None => None,
         };
         let x2 = self.next_scale(1, &x1, radar1, mark);
+        if let Some(a) = alone1 {
+            pool.give_act(a);
+        }
         let (l2c, m2c) = (self.lidar[1].conv.cout, self.map[1].conv.cout);
         let x3 = self.next_scale(2, &x2, (r > 0).then(|| RadarDown::Full(x2.slice(l2c + m2c, r))), mark);
         let give = |a: Act| pool.give_act(a);
@@ -568,10 +603,14 @@ mod tests {
     fn dense_forward_equals_burns() {
         let d = Device::flex();
         // The radar grid at the first scale's size (kept apart from the concatenation), at half
-        // of it (the compact preset's 0.25×) and at a third (both resized into the concatenation).
+        // of it (the compact preset's 0.25×) and at a third (both resized into the concatenation);
+        // then the same three grids with the radar features in the second and third scales only
+        // (radar_down1 then reads the module's output folded, or resized on its own).
         let (h, w) = (44, 40);
-        for (radar, (rh, rw)) in [(0usize, (h / 2, w / 2)), (3, (h / 2, w / 2)), (3, (h / 4, w / 4)), (3, (h / 3, w / 3))] {
-            let cfg = LiRaNetConfig::new(10, 3, radar).with_lidar_stem([8, 12, 16]).with_map_stem(4).with_blocks([8, 12, 16]).with_branch(6).with_features(8).with_radar_channels(4).with_radar_spatial(8);
+        let grids = [(h / 2, w / 2), (h / 4, w / 4), (h / 3, w / 3)];
+        let cases = std::iter::once((0usize, (h / 2, w / 2), true)).chain(grids.map(|g| (3, g, true))).chain(grids.map(|g| (3, g, false)));
+        for (radar, (rh, rw), first_scale) in cases {
+            let cfg = LiRaNetConfig::new(10, 3, radar).with_lidar_stem([8, 12, 16]).with_map_stem(4).with_blocks([8, 12, 16]).with_branch(6).with_features(8).with_radar_channels(4).with_radar_spatial(8).with_radar_first_scale(Some(first_scale));
             let net = cfg.init(&d);
             let native = NativeDense::new(&net).expect("every layer is native");
             let lidar = rand(10 * h * w, 1, 1.0);
@@ -598,7 +637,7 @@ mod tests {
             assert!(native.pooled_buffers() >= 2, "the outputs went back to the pool ({} kept)", native.pooled_buffers());
             let out = native.forward(&lidar, [10, h, w], &map, [3, h, w], radar_in);
             let (dd, df) = (max_diff(&out.det.to_chw(), &want_det), max_diff(&out.features.to_chw(), &want_feats));
-            assert!(dd <= 1e-5 && df <= 1e-5, "radar {radar} on {rh} × {rw}: detection map differs by {dd}, features by {df}");
+            assert!(dd <= 1e-5 && df <= 1e-5, "radar {radar} on {rh} × {rw} (first scale {first_scale}): detection map differs by {dd}, features by {df}");
             assert!(want_det.iter().any(|v| v.abs() > 1e-3), "a network that outputs zeros tests nothing");
         }
     }

@@ -86,6 +86,12 @@ pub struct Args {
     /// shape's 4). Not with --legacy-shape.
     #[arg(long, conflicts_with = "legacy_shape")]
     radar_channels: Option<usize>,
+    /// Leave the radar features out of the first scale's concatenation (they join the second
+    /// and third scales only; on the 0.25× radar grid the second scale is the radar grid's
+    /// own). With --init from a file that has them, block 1's first branch drops its weights
+    /// on the radar channels. Not with --legacy-shape.
+    #[arg(long, conflicts_with = "legacy_shape")]
+    no_radar_first_scale: bool,
     /// Drop frames without any vehicle from the training set (the first recipes did).
     #[arg(long)]
     skip_empty_frames: bool,
@@ -118,7 +124,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) {
-    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, radar_channels, skip_empty_frames, mirror_share, map_dropout, lambda, init, out, nuscenes, ns } = args;
+    let Args { config, radar_off, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, device, devices, nodes, node_rank, coordinator, trajectory, modes, traj_loss, beta, b_gt, teacher_forcing, flip_share, legacy_shape, radar_channels, no_radar_first_scale, skip_empty_frames, mirror_share, map_dropout, lambda, init, out, nuscenes, ns } = args;
     let super::NuscenesOptions { version, split, skip_bad, radar_compensated, radar_devkit_filters } = ns;
     let mut cfg = load_config(&config);
     cfg.device = serde_json::from_value(serde_json::Value::String(device.clone())).unwrap_or_else(|_| fail(format!("--device {device:?}: use cpu, gpu or auto")));
@@ -165,6 +171,12 @@ pub fn run(args: Args) {
             fail("--radar-channels must be at least 1 (train the radar-off baseline with --radar-off)");
         }
         network.radar_channels = r;
+    }
+    if no_radar_first_scale {
+        if radar_off {
+            fail("--no-radar-first-scale is for a radar network (--radar-off has no radar)");
+        }
+        network.radar_first_scale = false;
     }
     let recipe = liranet_tools::train::run::Recipe { config: cfg, seeds, seconds, every, steps, batch, lr, seed, checkpoint_every, trajectory, modes, settings, network, keep_empty_frames: !skip_empty_frames, mirror_share, world_size: workers.len().max(1), init: init.as_deref().map(liranet_tools::train::run::InitWeights::of).transpose().unwrap_or_else(|e| fail(e)) };
     std::fs::create_dir_all(&out).unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));

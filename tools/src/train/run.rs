@@ -109,9 +109,15 @@ impl InitWeights {
         if now != *self {
             return Err(format!("--init {}: the file changed since the recipe named it ({} bytes, FNV-1a {} then; {} bytes, {} now)", self.path.display(), self.bytes, self.fnv1a64, now.bytes, now.fnv1a64));
         }
-        let (net, mut got) = weights::load_bytes(bytes, &self.path.display().to_string(), cfg, device).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
+        let (mut net, mut got) = weights::load_bytes(bytes, &self.path.display().to_string(), cfg, device).map_err(|e| format!("--init {}: {e}", self.path.display()))?;
         got.scale_calibration = None;
         got.radar_acceleration_share = None;
+        // A file with radar in its first scale starts a run without it: block 1's first branch
+        // drops its weights on the radar channels, every other weight as it was.
+        if got.radar_sweeps > 0 && got.radar_in_first_scale() && !want.radar_in_first_scale() {
+            net = net.without_first_scale_radar().ok_or_else(|| format!("--init {}: its radar cannot be taken out of the first scale", self.path.display()))?;
+            got.radar_first_scale = Some(false);
+        }
         let (g, w) = (serde_json::to_value(&got).unwrap(), serde_json::to_value(want).unwrap());
         if g != w {
             let differ: Vec<String> = w.as_object().into_iter().flatten().filter(|(k, v)| g.get(k.as_str()) != Some(v)).map(|(k, v)| format!("{k}: {} (recipe {v})", g.get(k.as_str()).map_or("absent".into(), |x| x.to_string()))).collect();
@@ -139,17 +145,26 @@ pub struct NetworkShape {
     pub radar_temporal: Option<usize>,
     /// ROI samples per side.
     pub roi_samples: usize,
+    /// Whether the radar features join the first scale (absent in older recipes: yes);
+    /// [`LiRaNetConfig::radar_first_scale`], whose `None` it writes for yes (so that a file of
+    /// an older shape is of this shape).
+    #[serde(default = "yes")]
+    pub radar_first_scale: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl NetworkShape {
     /// The shape of the first shipped models: g^m 7 → 8 → 8, temporal M·8 → 4 → 4, 16 × 16 ROI.
     pub fn legacy() -> Self {
-        NetworkShape { radar_channels: 4, radar_spatial: 8, radar_hidden: None, radar_temporal: None, roi_samples: 16 }
+        NetworkShape { radar_channels: 4, radar_spatial: 8, radar_hidden: None, radar_temporal: None, roi_samples: 16, radar_first_scale: true }
     }
 
     /// Applies the widths to a network config.
     pub fn apply(&self, c: LiRaNetConfig) -> LiRaNetConfig {
-        LiRaNetConfig { radar_channels: self.radar_channels, radar_spatial: self.radar_spatial, radar_hidden: self.radar_hidden, radar_temporal: self.radar_temporal, roi_samples: self.roi_samples, ..c }
+        LiRaNetConfig { radar_channels: self.radar_channels, radar_spatial: self.radar_spatial, radar_hidden: self.radar_hidden, radar_temporal: self.radar_temporal, roi_samples: self.roi_samples, radar_first_scale: (!self.radar_first_scale).then_some(false), ..c }
     }
 }
 
@@ -158,7 +173,7 @@ impl Default for NetworkShape {
     /// (g^m 7 → 32 → 16, temporal M·16 → 32 → 4: the four channels into the backbone keep the
     /// latency), and an odd 21 × 21 ROI (1.9 m pitch) whose centre sample is the actor's own cell.
     fn default() -> Self {
-        NetworkShape { radar_channels: 4, radar_spatial: 16, radar_hidden: Some(32), radar_temporal: Some(32), roi_samples: 21 }
+        NetworkShape { radar_channels: 4, radar_spatial: 16, radar_hidden: Some(32), radar_temporal: Some(32), roi_samples: 21, radar_first_scale: true }
     }
 }
 
@@ -489,6 +504,18 @@ mod tests {
         let narrow = Recipe { network: NetworkShape { radar_hidden: Some(16), ..NetworkShape::default() }, ..tiny.clone() };
         let e = train(&narrow, &dir.join("d"), &mut |_, _| {}, &mut |_| {}).unwrap_err();
         assert!(e.contains("another shape") && e.contains("radar_hidden: 32 (recipe 16)"), "{e}");
+        // A run without radar in the first scale starts from the file with block 1's first
+        // branch's weights on the 4 radar channels (the last of its 32 + 8 + 4 inputs) dropped,
+        // and every other weight the file's.
+        let thin = Recipe { network: NetworkShape { radar_first_scale: false, ..NetworkShape::default() }, ..tiny.clone() };
+        let thinned = tensors(&train(&thin, &dir.join("f"), &mut |_, _| {}, &mut |_| {}).unwrap());
+        let key = "block1.b1.conv.weight";
+        let (wide, got) = (&a[key], &thinned[key]);
+        assert_eq!((wide.len(), got.len()), (24 * 44 * 9, 24 * 40 * 9));
+        let want: Vec<f32> = wide.chunks_exact(44 * 9).flat_map(|o| o[..40 * 9].to_vec()).collect();
+        assert!(got.iter().zip(&want).all(|(x, y)| (x - y).abs() <= 1e-9), "block 1's first branch is not the file's on the lidar and map channels");
+        let rest = |m: &std::collections::BTreeMap<String, Vec<f32>>| m.iter().filter(|(k, _)| k.as_str() != key).map(|(k, v)| (k.clone(), v.clone())).collect::<std::collections::BTreeMap<_, _>>();
+        assert!(largest_difference(&rest(&a), &rest(&thinned)) <= 1e-9, "a weight other than block 1's first branch moved");
         // Resuming run b with another file is refused (the recipe differs).
         let other = Recipe { init: Some(InitWeights::of(&fresh).unwrap()), steps: 2, ..tiny.clone() };
         let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("b/state.json")).unwrap()).unwrap();
