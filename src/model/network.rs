@@ -310,12 +310,18 @@ impl LiRaNetConfig {
         self.radar_first_scale.unwrap_or(true)
     }
 
+    /// The radar channels of the first scale's concatenation (0 without radar, or with the radar
+    /// features in the second and third scales only).
+    fn first_scale_radar_channels(&self) -> usize {
+        if self.radar_sweeps > 0 && self.radar_in_first_scale() { self.radar_channels } else { 0 }
+    }
+
     /// Builds the network on `device`.
     pub fn init(&self, device: &Device) -> LiRaNet {
         let [l1, l2, l3] = self.lidar_stem;
         let r = if self.radar_sweeps > 0 { self.radar_channels } else { 0 };
         let m = self.map_stem;
-        let r1 = if self.radar_in_first_scale() { r } else { 0 };
+        let r1 = self.first_scale_radar_channels();
         let c_in = [l1 + m + r1, l2 + m + r, l3 + m + r];
         let [c1, c2, c3] = self.blocks;
         let f = self.features;
@@ -384,7 +390,7 @@ impl LiRaNetConfig {
             f += conv(r, r, 3, s2) + conv(r, r, 3, s3);
         }
         let (b, [c1, c2, c3]) = (self.branch, self.blocks);
-        let r1 = if self.radar_in_first_scale() { r } else { 0 };
+        let r1 = self.first_scale_radar_channels();
         f += conv(l1 + m + r1, b, 3, s1) + conv(l2 + m + r, b, 3, s2) + conv(l3 + m + r, b, 3, s3) + conv(3 * b, c1, 1, s1);
         let s4 = half(s3);
         let s5 = half(s4);
